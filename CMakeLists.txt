@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.22)
+project(grasp_planner VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the stability ranking and the benchmarks are meant to run optimised.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GRASP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(GRASP_WERROR "Treat compiler warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(GRASP_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+# Every dependency is a Debian 12 package (scripts/install-deps.sh); none is
+# vendored or downloaded during the build.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(ccd REQUIRED)
+find_package(fcl 0.7 REQUIRED)
+find_package(assimp 5.2 REQUIRED)
+
+add_subdirectory(stability)
+add_subdirectory(geometry)
+add_subdirectory(planner)
+add_subdirectory(apps)
+
+if(GRASP_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(GRASP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

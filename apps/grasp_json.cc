@@ -1,0 +1,312 @@
+#include "apps/grasp_json.h"
+
+#include <cmath>
+#include <iomanip>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace grasp::io {
+namespace {
+
+using nlohmann::json;
+using stability::Contact;
+
+[[noreturn]] void Fail(const std::string& source, const std::string& path, const std::string& what) {
+  throw std::invalid_argument(source + ": " + (path.empty() ? "" : path + ": ") + what);
+}
+
+std::string TypeName(const json& j) { return j.type_name(); }
+
+double ReadNumber(const json& j, const std::string& source, const std::string& path) {
+  if (!j.is_number()) Fail(source, path, "expected a number, got " + TypeName(j));
+  const double x = j.get<double>();
+  if (!std::isfinite(x)) Fail(source, path, "is not a finite number");
+  return x;
+}
+
+template <int N>
+Eigen::Matrix<double, N, 1> ReadVector(const json& j, const std::string& source,
+                                       const std::string& path) {
+  if (!j.is_array() || j.size() != N) {
+    Fail(source, path, "expected an array of " + std::to_string(N) + " numbers, got " +
+                           (j.is_array() ? "an array of " + std::to_string(j.size()) : TypeName(j)));
+  }
+  Eigen::Matrix<double, N, 1> v;
+  for (int i = 0; i < N; ++i) v[i] = ReadNumber(j[i], source, path + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+void CheckKeys(const json& object, const std::set<std::string>& allowed, const std::string& source,
+               const std::string& path) {
+  for (const auto& item : object.items()) {
+    if (!allowed.count(item.key())) {
+      Fail(source, path.empty() ? item.key() : path + "." + item.key(), "unknown field");
+    }
+  }
+}
+
+const json& Require(const json& object, const char* key, const std::string& source,
+                    const std::string& path) {
+  const auto it = object.find(key);
+  if (it == object.end()) Fail(source, path, std::string("missing field \"") + key + "\"");
+  return *it;
+}
+
+Contact ReadContact(const json& j, const std::string& source, const std::string& path) {
+  if (!j.is_object()) Fail(source, path, "expected an object, got " + TypeName(j));
+  CheckKeys(j, {"position", "normal", "principal_direction", "curvatures", "fingertip_curvature",
+                "fingertip_radius", "stiffness", "force"},
+            source, path);
+  Contact c;
+  c.p_OC = ReadVector<3>(Require(j, "position", source, path), source, path + ".position");
+  c.nhat_C = ReadVector<3>(Require(j, "normal", source, path), source, path + ".normal");
+  c.d1_C = ReadVector<3>(Require(j, "principal_direction", source, path), source,
+                         path + ".principal_direction");
+  const Eigen::Vector2d kappa =
+      ReadVector<2>(Require(j, "curvatures", source, path), source, path + ".curvatures");
+  c.kappa1 = kappa[0];
+  c.kappa2 = kappa[1];
+  const bool has_curvature = j.contains("fingertip_curvature");
+  const bool has_radius = j.contains("fingertip_radius");
+  if (has_curvature == has_radius) {
+    Fail(source, path, has_curvature ? "give fingertip_curvature or fingertip_radius, not both"
+                                     : "missing field \"fingertip_curvature\" (or \"fingertip_radius\")");
+  }
+  if (has_curvature) {
+    c.kappa_f = ReadNumber(j["fingertip_curvature"], source, path + ".fingertip_curvature");
+  } else {
+    const double r = ReadNumber(j["fingertip_radius"], source, path + ".fingertip_radius");
+    if (!(r > 0.0)) {
+      Fail(source, path + ".fingertip_radius",
+           "must be > 0 (m); give a cup or a flat tip as fingertip_curvature");
+    }
+    c.kappa_f = 1.0 / r;
+  }
+  c.k_C = ReadVector<3>(Require(j, "stiffness", source, path), source, path + ".stiffness");
+  c.f_C = ReadVector<3>(Require(j, "force", source, path), source, path + ".force");
+  return c;
+}
+
+json ToJson(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json ToJson(const stability::Vector6d& v) {
+  json a = json::array();
+  for (int i = 0; i < 6; ++i) a.push_back(v[i]);
+  return a;
+}
+
+json ToJson(const stability::Matrix6d& m) {
+  json rows = json::array();
+  for (int i = 0; i < 6; ++i) rows.push_back(ToJson(stability::Vector6d(m.row(i).transpose())));
+  return rows;
+}
+
+json Finite(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+json GripToJson(const stability::ForceScaleAnalysis& grip, double grip_force) {
+  json intervals = json::array();
+  for (const auto& in : grip.stable) {
+    intervals.push_back({{"lower", in.lower * grip_force},
+                         {"upper", in.upper_bounded ? json(in.upper * grip_force) : json(nullptr)},
+                         {"lower_scale", in.lower},
+                         {"upper_scale", in.upper_bounded ? json(in.upper) : json(nullptr)}});
+  }
+  json j = {{"stable_ranges", intervals}};
+  if (grip.optimal_scale) {
+    j["optimal_grip_force"] = *grip.optimal_scale * grip_force;
+    j["optimal_scale"] = *grip.optimal_scale;
+    j["optimal_ranking_value"] = grip.optimal_ranking_value;
+    j["optimum_at_search_limit"] = grip.optimum_at_search_limit;
+  } else {
+    j["optimal_grip_force"] = nullptr;
+    j["optimal_scale"] = nullptr;
+    j["optimal_ranking_value"] = nullptr;
+    j["optimum_at_search_limit"] = false;
+  }
+  return j;
+}
+
+json ModelToJson(const stability::ModelAnalysis& m, double grip_force) {
+  json j;
+  j["defined"] = m.defined;
+  if (!m.defined) {
+    j["reason"] = m.undefined_reason;
+    for (const char* key : {"hessian", "eigenvalues", "min_eigenvalue", "ranking_value",
+                            "scaled_eigenvalues", "weakest_mode", "grip_force"}) {
+      j[key] = nullptr;
+    }
+    j["stable"] = false;
+    return j;
+  }
+  if (m.hessian_finite) {
+    j["hessian"] = ToJson(m.hessian);
+    j["eigenvalues"] = ToJson(m.modes.eigenvalues);
+    j["min_eigenvalue"] = m.modes.min_eigenvalue;
+    j["scaled_eigenvalues"] = ToJson(m.modes.scaled_eigenvalues);
+    j["weakest_mode"] = ToJson(m.modes.weakest_mode);
+  } else {
+    for (const char* key : {"hessian", "eigenvalues", "min_eigenvalue", "scaled_eigenvalues",
+                            "weakest_mode"}) {
+      j[key] = nullptr;
+    }
+  }
+  j["stable"] = m.stable;
+  j["ranking_value"] = Finite(m.ranking_value);
+  j["ranking_excludes_spin_mode"] = m.modes.spin_mode_excluded;
+  j["grip_force"] = GripToJson(m.grip, grip_force);
+  return j;
+}
+
+std::string Num(double x, int precision = 6) {
+  if (!std::isfinite(x)) return x < 0 ? "-inf" : (x > 0 ? "inf" : "nan");
+  std::ostringstream out;
+  out << std::setprecision(precision) << x;
+  return out.str();
+}
+
+std::string Row(const stability::Vector6d& v) {
+  std::string s;
+  for (int i = 0; i < 6; ++i) s += (i ? "  " : "") + Num(v[i]);
+  return s;
+}
+
+void FormatModel(std::ostringstream& out, const char* title, const stability::ModelAnalysis& m,
+                 double grip_force) {
+  out << title << "\n";
+  if (!m.defined) {
+    out << "  not defined: " << m.undefined_reason << "\n";
+    return;
+  }
+  if (m.hessian_finite) {
+    out << "  eigenvalues of H (SI, mixed units): " << Row(m.modes.eigenvalues) << "\n";
+    out << "  eigenvalues of H_L (N/m):           " << Row(m.modes.scaled_eigenvalues) << "\n";
+  } else {
+    out << "  H is not finite: a slip margin of Eq. 21 is exactly zero\n";
+  }
+  out << "  ranking value λ_min(H_L): " << Num(m.ranking_value) << " N/m"
+      << (m.modes.spin_mode_excluded ? " (spin about the grasp axis excluded)" : "") << "\n";
+  out << "  stable: " << (m.stable ? "yes" : "no") << "\n";
+  if (m.grip.stable.empty()) {
+    out << "  stable grip force: none in the searched range\n";
+  }
+  for (const auto& in : m.grip.stable) {
+    out << "  stable grip force: " << Num(in.lower * grip_force) << " N < f < "
+        << (in.upper_bounded ? Num(in.upper * grip_force) + " N" : "(unbounded in the search)")
+        << "\n";
+  }
+  if (m.grip.optimal_scale) {
+    out << "  optimal grip force: " << Num(*m.grip.optimal_scale * grip_force) << " N (λ_min "
+        << Num(m.grip.optimal_ranking_value) << " N/m"
+        << (m.grip.optimum_at_search_limit ? ", at the end of the searched range" : "") << ")\n";
+  }
+}
+
+}  // namespace
+
+GraspInput ParseGraspJson(const std::string& text, const std::string& source) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    const auto pos = what.find("parse error");
+    Fail(source, "", "not valid JSON (" + (pos == std::string::npos ? what : what.substr(pos)) + ")");
+  }
+  if (!root.is_object()) Fail(source, "", "expected a JSON object at the top, got " + TypeName(root));
+  CheckKeys(root, {"reference_point", "contacts", "characteristic_length", "name", "comment"},
+            source, "");
+  GraspInput g;
+  if (root.contains("reference_point")) {
+    g.reference_point = ReadVector<3>(root["reference_point"], source, "reference_point");
+  }
+  if (root.contains("characteristic_length")) {
+    const double L = ReadNumber(root["characteristic_length"], source, "characteristic_length");
+    if (!(L > 0.0)) Fail(source, "characteristic_length", "must be > 0 (m)");
+    g.characteristic_length = L;
+  }
+  for (const char* key : {"name", "comment"}) {
+    if (root.contains(key) && !root[key].is_string()) {
+      Fail(source, key, "expected a string, got " + TypeName(root[key]));
+    }
+  }
+  const json& contacts = Require(root, "contacts", source, "");
+  if (!contacts.is_array()) Fail(source, "contacts", "expected an array, got " + TypeName(contacts));
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    g.contacts.push_back(ReadContact(contacts[i], source, "contacts[" + std::to_string(i) + "]"));
+  }
+  try {
+    stability::ValidateContacts(g.contacts);
+  } catch (const std::invalid_argument& e) {
+    Fail(source, "", e.what());
+  }
+  return g;
+}
+
+json ContactsToJson(const std::vector<Contact>& contacts) {
+  json a = json::array();
+  for (const Contact& c : contacts) {
+    a.push_back({{"position", ToJson(c.p_OC)},
+                 {"normal", ToJson(c.nhat_C)},
+                 {"principal_direction", ToJson(c.d1_C)},
+                 {"curvatures", json::array({c.kappa1, c.kappa2})},
+                 {"fingertip_curvature", c.kappa_f},
+                 {"stiffness", ToJson(c.k_C)},
+                 {"force", ToJson(c.f_C)}});
+  }
+  return a;
+}
+
+json AnalysisToJson(const stability::GraspAnalysis& a) {
+  json j;
+  j["reference_point"] = ToJson(a.p_ref);
+  j["characteristic_length"] = a.characteristic_length;
+  j["equilibrium_residual"] = {{"force", ToJson(a.net_force)},
+                               {"moment", ToJson(a.net_moment)},
+                               {"in_equilibrium", a.in_equilibrium}};
+  j["grip_force"] = a.grip_force;
+  j["frictionless"] = ModelToJson(a.frictionless, a.grip_force);
+  j["frictionless"]["slip_unstable_contacts"] = a.slip_unstable_contacts;
+  json slip = json::array();
+  for (const auto& s : a.slip) {
+    slip.push_back({{"margins", json::array({s.margin_d1, s.margin_d2})}, {"holds", s.holds}});
+  }
+  j["frictionless"]["slip_conditions"] = slip;
+  j["frictional"] = ModelToJson(a.frictional, a.grip_force);
+  j["difference"] = a.difference ? ToJson(*a.difference) : json(nullptr);
+  j["verdict"] = stability::ToString(a.verdict);
+  j["spin_mode"] = a.spin_mode ? ToJson(*a.spin_mode) : json(nullptr);
+  j["warnings"] = a.warnings;
+  return j;
+}
+
+std::string FormatAnalysis(const stability::GraspAnalysis& a) {
+  std::ostringstream out;
+  out << "reference point: [" << Num(a.p_ref.x()) << ", " << Num(a.p_ref.y()) << ", "
+      << Num(a.p_ref.z()) << "] m, characteristic length L = " << Num(a.characteristic_length)
+      << " m\n";
+  out << "equilibrium residual: |force| = " << Num(a.net_force.norm()) << " N, |moment| = "
+      << Num(a.net_moment.norm()) << " N m" << (a.in_equilibrium ? "" : "  (NOT in equilibrium)")
+      << "\n";
+  out << "grip force (mean normal force): " << Num(a.grip_force) << " N\n";
+  if (!a.slip.empty()) {
+    out << "slip condition (Eq. 21), margins k - f κ' along d1, d2 (N/m):\n";
+    for (std::size_t i = 0; i < a.slip.size(); ++i) {
+      out << "  contact " << i << ": " << Num(a.slip[i].margin_d1) << ", "
+          << Num(a.slip[i].margin_d2) << "  " << (a.slip[i].holds ? "ok" : "SLIPS: unstable")
+          << "\n";
+    }
+  }
+  FormatModel(out, "frictionless H^s (Eqs. 16-20):", a.frictionless, a.grip_force);
+  FormatModel(out, "frictional H^r (Eq. 23):", a.frictional, a.grip_force);
+  if (a.spin_mode) {
+    out << "note: the contacts are collinear; spin about their line has zero stiffness in both "
+           "models (no torsion in the spring model) and is left out of the ranking\n";
+  }
+  for (const auto& w : a.warnings) out << "warning: " << w << "\n";
+  out << "verdict: " << stability::ToString(a.verdict)
+      << (a.spin_mode ? " (on the modes other than the spin)" : "") << "\n";
+  return out.str();
+}
+
+}  // namespace grasp::io

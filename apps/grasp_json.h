@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// The grasp file format (docs/grasp-format.md): reading a grasp, and writing the
+/// stability analysis as JSON and as a readable summary. I/O only; the physics is in
+/// grasp::stability.
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "stability/grasp_analysis.h"
+
+namespace grasp::io {
+
+/// A grasp as read from a grasp file.
+struct GraspInput {
+  std::vector<stability::Contact> contacts;
+  Eigen::Vector3d reference_point{Eigen::Vector3d::Zero()};  ///< m, in O.
+  std::optional<double> characteristic_length;                ///< m.
+};
+
+/// Parses a grasp file's text. Strict: unknown keys, wrong types, missing fields and
+/// non-finite numbers are errors, and so is any failure of stability::ValidateContacts().
+/// @param source  the file name, used as the prefix of every message.
+/// @throws std::invalid_argument with a one-line message naming the file and field.
+GraspInput ParseGraspJson(const std::string& text, const std::string& source);
+
+/// The contacts of a grasp in the input schema, so that it can be fed back.
+nlohmann::json ContactsToJson(const std::vector<stability::Contact>& contacts);
+
+/// The analysis as the `grasp-stability --json` object (see docs/grasp-format.md).
+nlohmann::json AnalysisToJson(const stability::GraspAnalysis& analysis);
+
+/// A readable summary: slip checks, eigenvalues of both models, verdict, force range.
+std::string FormatAnalysis(const stability::GraspAnalysis& analysis);
+
+}  // namespace grasp::io

@@ -1,0 +1,73 @@
+// grasp-stability GRASP.json [--json]: the seed's stability analysis of one grasp.
+// Exit codes: 0 analysed, 2 bad input (message on stderr, nothing on stdout), 1 internal error.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "apps/grasp_json.h"
+
+namespace {
+
+std::string ReadFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw std::invalid_argument(path + ": is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot open for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw std::invalid_argument(path + ": read error");
+  return text.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Stability of a grasp under the 3D spring model (Yamada et al.): frictionless "
+               "H^s, frictional rolling H^r, slip condition, verdict, grip-force range."};
+  std::string path;
+  bool as_json = false;
+  bool no_grip = false;
+  double length = 0.0;
+  app.add_option("GRASP", path, "grasp file (JSON; see docs/grasp-format.md)")->required();
+  app.add_flag("--json", as_json, "write the analysis as JSON to stdout");
+  app.add_option("--characteristic-length", length,
+                 "length L (m) that scales rotations in the ranking value (default: RMS "
+                 "distance of the contacts from the reference point)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--no-grip-force", no_grip, "skip the grip-force range and optimum");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "grasp-stability: " << e.what() << " (see --help)\n";
+    return 2;
+  }
+
+  try {
+    const grasp::io::GraspInput grasp = grasp::io::ParseGraspJson(ReadFile(path), path);
+    grasp::stability::GraspAnalysisOptions options;
+    options.characteristic_length = grasp.characteristic_length;
+    if (length > 0.0) options.characteristic_length = length;
+    options.analyze_grip_force = !no_grip;
+    const auto analysis = grasp::stability::AnalyzeGrasp(grasp.contacts, grasp.reference_point, options);
+    if (as_json) {
+      std::cout << grasp::io::AnalysisToJson(analysis).dump(2) << "\n";
+    } else {
+      std::cout << grasp::io::FormatAnalysis(analysis);
+    }
+    for (const auto& w : analysis.warnings) std::cerr << "grasp-stability: warning: " << w << "\n";
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "grasp-stability: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "grasp-stability: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

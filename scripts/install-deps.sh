@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages this project builds with, skipping those present.
+# Usage: scripts/install-deps.sh
+set -euo pipefail
+
+packages=(
+  build-essential cmake
+  libeigen3-dev          # Eigen 3.4: linear algebra (stability, geometry)
+  libfcl-dev libccd-dev  # FCL 0.7 + libccd: collision checks (geometry, planner)
+  libassimp-dev          # assimp 5.2: mesh import (geometry)
+  nlohmann-json3-dev     # JSON input and output (apps)
+  libcli11-dev           # command-line flags (apps)
+  libgtest-dev libgmock-dev  # GoogleTest (tests)
+  libbenchmark-dev       # Google Benchmark (bench)
+)
+# OpenMP comes with g++ (libgomp), part of build-essential.
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+  sudo="sudo"
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,131 @@
+#include "stability/grasp_analysis.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "stability/grasp_stiffness.h"
+
+namespace grasp::stability {
+namespace {
+
+using Eigen::Vector3d;
+
+ModelAnalysis AnalyzeModel(const ForceScaledStiffness& H, double L,
+                           const std::optional<Vector6d>& spin, const GraspAnalysisOptions& options) {
+  ModelAnalysis m;
+  m.defined = true;
+  const bool slip_ok = H.SlipConditionHolds(1.0);
+  m.hessian_finite = true;
+  for (const auto& t : H.sliding) {
+    if (t.a != 0.0 && t.Margin(1.0) == 0.0) m.hessian_finite = false;
+  }
+  if (m.hessian_finite) {
+    m.hessian = H.At(1.0);
+    m.modes = AnalyzeModes(m.hessian, L, spin);
+    if (!m.hessian.allFinite()) m.hessian_finite = false;
+  }
+  m.stable = slip_ok && m.hessian_finite && m.modes.ranked_modes_positive_definite;
+  m.ranking_value = (slip_ok && m.hessian_finite) ? m.modes.ranking_value
+                                                  : -std::numeric_limits<double>::infinity();
+  if (options.analyze_grip_force) m.grip = AnalyzeForceScale(H, L, spin, options.force_search);
+  return m;
+}
+
+}  // namespace
+
+const char* ToString(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kStableWithOrWithoutFriction: return "stable with or without friction";
+    case Verdict::kStableWithFriction: return "stable with friction";
+    case Verdict::kUnstable: return "unstable";
+  }
+  return "unstable";
+}
+
+GraspAnalysis AnalyzeGrasp(const std::vector<Contact>& contacts, const Vector3d& p_ref,
+                           const GraspAnalysisOptions& options) {
+  ValidateContacts(contacts);
+  if (!p_ref.allFinite()) throw std::invalid_argument("reference_point is not finite");
+  GraspAnalysis g;
+  g.p_ref = p_ref;
+  g.characteristic_length = options.characteristic_length
+                                ? *options.characteristic_length
+                                : CalcCharacteristicLength(contacts, p_ref);
+  const double L = g.characteristic_length;
+  if (!(L > 0.0) || !std::isfinite(L)) {
+    throw std::invalid_argument("characteristic_length = " + std::to_string(L) +
+                                " must be positive and finite");
+  }
+
+  // Equilibrium residual (assumption A2).
+  double force_sum = 0.0, normal_sum = 0.0;
+  std::vector<int> tangential;
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    const Contact& c = contacts[i];
+    g.net_force += c.f_C;
+    g.net_moment += (c.p_OC - p_ref).cross(c.f_C);
+    force_sum += c.f_C.norm();
+    normal_sum += NormalForce(c);
+    if (TangentialForce(c) > kNormalForceTolerance * c.f_C.norm()) tangential.push_back(int(i));
+  }
+  g.grip_force = normal_sum / static_cast<double>(contacts.size());
+  g.in_equilibrium = g.net_force.norm() <= kEquilibriumTolerance * force_sum &&
+                     g.net_moment.norm() <= kEquilibriumTolerance * force_sum * L;
+  if (!g.in_equilibrium) {
+    std::ostringstream out;
+    out << "the grasp is not in equilibrium (|net force| = " << g.net_force.norm()
+        << " N, |net moment| = " << g.net_moment.norm()
+        << " N m): the Hessians are not a stability test away from equilibrium (assumption A2)";
+    g.warnings.push_back(out.str());
+  }
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    const Contact& c = contacts[i];
+    if (c.kappa1 + c.kappa_f < 0.0 || c.kappa2 + c.kappa_f < 0.0) {
+      g.warnings.push_back("contacts[" + std::to_string(i) +
+                           "]: curvature + fingertip_curvature < 0: the fingertip would "
+                           "penetrate the surface (its radius exceeds the concave radius)");
+    }
+  }
+  g.spin_mode = FindSpinMode(contacts, p_ref, L);
+
+  // Frictionless model, Eqs. 16–21.
+  if (tangential.empty()) {
+    const ForceScaledStiffness Hs = MakeFrictionlessStiffness(contacts, p_ref);
+    g.slip.resize(contacts.size());
+    for (const auto& t : Hs.sliding) {
+      SlipCheck& check = g.slip[t.contact];
+      (t.direction == 1 ? check.margin_d1 : check.margin_d2) = t.Margin(1.0);
+      check.holds = check.holds && t.Holds(1.0);
+    }
+    for (std::size_t i = 0; i < g.slip.size(); ++i) {
+      if (!g.slip[i].holds) g.slip_unstable_contacts.push_back(static_cast<int>(i));
+    }
+    g.frictionless = AnalyzeModel(Hs, L, g.spin_mode, options);
+  } else {
+    std::ostringstream out;
+    out << "the frictionless model needs normal contact forces; contact";
+    out << (tangential.size() > 1 ? "s " : " ");
+    for (std::size_t j = 0; j < tangential.size(); ++j) out << (j ? ", " : "") << tangential[j];
+    out << (tangential.size() > 1 ? " have" : " has") << " a tangential force";
+    g.frictionless.undefined_reason = out.str();
+  }
+
+  // Rolling model, Eq. 23.
+  g.frictional = AnalyzeModel(MakeRollingStiffness(contacts, p_ref), L, g.spin_mode, options);
+
+  if (g.frictionless.defined && g.frictionless.hessian_finite) {
+    g.difference = g.frictional.hessian - g.frictionless.hessian;  // Eq. 24
+  }
+  if (g.frictionless.stable) {
+    g.verdict = Verdict::kStableWithOrWithoutFriction;
+  } else if (g.frictional.stable) {
+    g.verdict = Verdict::kStableWithFriction;
+  } else {
+    g.verdict = Verdict::kUnstable;
+  }
+  return g;
+}
+
+}  // namespace grasp::stability

@@ -1,0 +1,87 @@
+#pragma once
+/// @file
+/// The whole stability analysis of one grasp: equilibrium residual, the frictionless
+/// stiffness H^s with the slip condition, the rolling stiffness H^r, their difference H^d,
+/// eigen-analysis, verdict, and the stable grip-force range with its optimum.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "stability/contact.h"
+#include "stability/grip_force.h"
+#include "stability/modal_analysis.h"
+
+namespace grasp::stability {
+
+/// A contact force is normal when its tangential part is at most this fraction of its size.
+inline constexpr double kNormalForceTolerance = 1e-6;
+/// Equilibrium: |Σ f| ≤ this × Σ|f_i| and |Σ m| ≤ this × L Σ|f_i| (assumption A2).
+inline constexpr double kEquilibriumTolerance = 1e-6;
+
+struct GraspAnalysisOptions {
+  /// Characteristic length L (m) for the ranking value; default CalcCharacteristicLength().
+  std::optional<double> characteristic_length;
+  bool analyze_grip_force{true};
+  ForceScaleSearch force_search;
+};
+
+enum class Verdict {
+  kStableWithOrWithoutFriction,  ///< H^s ≻ 0 and Eq. 21 holds at every contact.
+  kStableWithFriction,           ///< only H^r ≻ 0.
+  kUnstable,
+};
+
+/// "stable with or without friction", "stable with friction" or "unstable".
+const char* ToString(Verdict verdict);
+
+/// Eq. 21 at one contact: the margins k_y - f_x κ'_b (d1) and k_z - f_x κ'_a (d2), N/m.
+struct SlipCheck {
+  double margin_d1{0};
+  double margin_d2{0};
+  bool holds{true};
+};
+
+/// One stiffness model.
+struct ModelAnalysis {
+  /// The frictionless model is defined only for normal contact forces.
+  bool defined{false};
+  std::string undefined_reason;
+  /// The Hessian is finite: false only when a slip margin of Eq. 21 is zero.
+  bool hessian_finite{false};
+  Matrix6d hessian{Matrix6d::Zero()};  ///< raw SI about p_ref, translation first.
+  ModalAnalysis modes;  ///< valid when defined && hessian_finite.
+  /// H ≻ 0 on the ranked modes and, for H^s, Eq. 21 at every contact.
+  bool stable{false};
+  /// modes.ranking_value, or -∞ when a contact violates Eq. 21 (the seed: λ(H^s) = -∞).
+  double ranking_value{0};
+  ForceScaleAnalysis grip;  ///< force-scale analysis (when requested).
+};
+
+struct GraspAnalysis {
+  Eigen::Vector3d p_ref{Eigen::Vector3d::Zero()};  ///< reference point (m, in O).
+  double characteristic_length{0};  ///< L (m).
+  Eigen::Vector3d net_force{Eigen::Vector3d::Zero()};   ///< Σ f_C (N).
+  Eigen::Vector3d net_moment{Eigen::Vector3d::Zero()};  ///< Σ (p_OC - p_ref) × f_C (N·m).
+  bool in_equilibrium{false};  ///< within kEquilibriumTolerance.
+  double grip_force{0};  ///< mean normal force (N); scale s multiplies it.
+  std::optional<Vector6d> spin_mode;  ///< collinear contacts: the zero spin mode.
+
+  ModelAnalysis frictionless;  ///< H^s, Eqs. 16–20.
+  ModelAnalysis frictional;    ///< H^r, Eq. 23.
+  std::vector<SlipCheck> slip;  ///< per contact; empty when H^s is undefined.
+  std::vector<int> slip_unstable_contacts;  ///< 0-based, contacts violating Eq. 21.
+  /// H^d = H^r - H^s (Eq. 24) and its eigenvalues; set when both are defined and finite.
+  std::optional<Matrix6d> difference;
+  Verdict verdict{Verdict::kUnstable};
+  /// Conditions the caller should pass on to a user (not errors): far from equilibrium,
+  /// interpenetrating curvatures, and the like.
+  std::vector<std::string> warnings;
+};
+
+/// Analyses a grasp about p_ref (m, in O).
+/// @throws std::invalid_argument as ValidateContacts(), or for a non-positive L.
+GraspAnalysis AnalyzeGrasp(const std::vector<Contact>& contacts, const Eigen::Vector3d& p_ref,
+                           const GraspAnalysisOptions& options = {});
+
+}  // namespace grasp::stability

@@ -1,0 +1,47 @@
+#pragma once
+/// @file
+/// The stable grip-force range and the optimal grip force (the seed's Section 4.2,
+/// generalised): keep the contact geometry and the direction of the force distribution,
+/// scale every contact force by s > 0, and find where the grasp stiffness is positive
+/// definite and where its ranking value λ_min(H_L(s)) is largest.
+
+#include <optional>
+#include <vector>
+
+#include "stability/grasp_stiffness.h"
+
+namespace grasp::stability {
+
+/// An open interval (lower, upper) of force scales s.
+struct ScaleInterval {
+  double lower{0};  ///< 0 when the grasp is stable for arbitrarily small forces.
+  double upper{0};  ///< search limit when !upper_bounded.
+  bool upper_bounded{true};  ///< false: still stable at the top of the search range.
+};
+
+/// Where to look for stable scales: a geometric grid from min_scale to max_scale,
+/// stopped short of the slip limit of Eq. 21; boundaries are then bisected to about 1e-13.
+struct ForceScaleSearch {
+  double min_scale{1e-6};
+  double max_scale{1e6};
+  int points_per_decade{20};
+};
+
+/// The result for one model (frictionless H^s or rolling H^r).
+struct ForceScaleAnalysis {
+  std::vector<ScaleInterval> stable;  ///< where H(s) ≻ 0 (and Eq. 21 holds), ascending.
+  /// The s maximising the ranking value λ_min(H_L(s)) over the stable scales; empty if none.
+  std::optional<double> optimal_scale;
+  double optimal_ranking_value{0};  ///< λ_min(H_L(s*)) (N/m).
+  /// The optimum is at an end of the search range: λ_min still rises towards it (at the
+  /// bottom: the grasp is stiffest as the force tends to zero).
+  bool optimum_at_search_limit{false};
+};
+
+/// Scans the force scale of a stiffness model (see ForceScaledStiffness) with the
+/// characteristic length L (m) and optional spin mode (see AnalyzeModes()).
+ForceScaleAnalysis AnalyzeForceScale(const ForceScaledStiffness& H, double L,
+                                     const std::optional<Vector6d>& spin_mode,
+                                     const ForceScaleSearch& search = {});
+
+}  // namespace grasp::stability
