@@ -1,1 +1,15 @@
+include(GoogleTest)
 
+add_library(grasp_test_support
+  stability/energy_model.cc
+  stability/random_grasps.cc)
+target_include_directories(grasp_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(grasp_test_support PUBLIC grasp::stability)
+
+function(grasp_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE grasp_test_support grasp::io GTest::gtest_main GTest::gmock)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+grasp_add_test(grasp_stiffness_test stability/grasp_stiffness_test.cc)
