@@ -15,8 +15,13 @@ class ScaleProbe {
   ScaleProbe(const ForceScaledStiffness& H, double L, const std::optional<Vector6d>& spin)
       : H_(H), L_(L), spin_(spin) {}
 
+  /// H(s) ≻ 0 within kDefinitenessTolerance and Eq. 21 holds: the verdict at s.
   bool Stable(double s) const {
     return H_.SlipConditionHolds(s) && CalcRankingValue(H_.At(s), L_, spin_).positive_definite;
+  }
+  /// λ_min > 0 exactly: the side of a boundary, which is a root of λ_min(s) (or the slip limit).
+  bool Positive(double s) const {
+    return H_.SlipConditionHolds(s) && CalcRankingValue(H_.At(s), L_, spin_).value > 0.0;
   }
   double Value(double s) const { return CalcRankingValue(H_.At(s), L_, spin_).value; }
   /// d λ_min(H_L(s)) / ds = vᵀ (dH/ds) v for the weakest unit mode v (Hellmann–Feynman).
@@ -33,12 +38,13 @@ class ScaleProbe {
 
 double GeometricMean(double a, double b) { return std::sqrt(a * b); }
 
-/// The boundary between a and b where Stable() changes, given Stable(a) != Stable(b).
+/// The boundary between a and b, where λ_min(s) crosses zero or Eq. 21 starts to fail,
+/// given that exactly one of a and b is stable.
 double BisectBoundary(const ScaleProbe& probe, double a, double b) {
-  const bool stable_a = probe.Stable(a);
+  const bool positive_a = probe.Stable(a);
   for (int i = 0; i < kBisections && b / a > 1.0 + 1e-14; ++i) {
     const double m = GeometricMean(a, b);
-    (probe.Stable(m) == stable_a ? a : b) = m;
+    (probe.Positive(m) == positive_a ? a : b) = m;
   }
   return GeometricMean(a, b);
 }
@@ -89,7 +95,8 @@ ForceScaleAnalysis AnalyzeForceScale(const ForceScaledStiffness& H, double L,
     if (best < 0 || v > best_value) { best = i; best_value = v; }
   }
   double s_best = s[best];
-  if (best + 1 < n) {
+  result.optimum_at_search_limit = best + 1 == n || (best == 0 && probe.Slope(s[0]) < 0.0);
+  if (!result.optimum_at_search_limit) {
     double a = (best > 0 && stable[best - 1]) ? s[best - 1] : s[best];
     double b = stable[best + 1] ? s[best + 1] : s[best];
     if (a < b) {
@@ -102,7 +109,6 @@ ForceScaleAnalysis AnalyzeForceScale(const ForceScaledStiffness& H, double L,
       if (probe.Stable(refined) && v >= best_value) { s_best = refined; best_value = v; }
     }
   }
-  result.optimum_at_search_limit = s_best <= s.front() || s_best >= s.back();
   result.optimal_scale = s_best;
   result.optimal_ranking_value = best_value;
   return result;
