@@ -208,10 +208,10 @@ GraspInput ParseGraspJson(const std::string& text, const std::string& source) {
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
     std::string what = e.what();
-    const auto pos = what.find("parse error");
-    Fail(source, "", "not valid JSON (" + (pos == std::string::npos ? what : what.substr(pos)) + ")");
+    const auto pos = what.find("] ");
+    Fail(source, "", "not valid JSON (" + (pos == std::string::npos ? what : what.substr(pos + 2)) + ")");
   }
   if (!root.is_object()) Fail(source, "", "expected a JSON object at the top, got " + TypeName(root));
   CheckKeys(root, {"reference_point", "contacts", "characteristic_length", "name", "comment"},

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# CLI contract of grasp-stability: exit codes, streams, one-line messages.
+# Usage: grasp_stability_cli_test.sh BINARY SOURCE_DIR
+set -u
+bin=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0
+failed=0
+
+check() {  # check NAME EXPECTED_CODE STDERR_PATTERN STDOUT_EMPTY(yes|no) -- ARGS...
+  local name=$1 code=$2 pattern=$3 empty=$4
+  shift 5
+  "$bin" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
+  local got=$?
+  local ok=1
+  [ "$got" -eq "$code" ] || { echo "FAIL $name: exit $got, expected $code"; ok=0; }
+  if [ -n "$pattern" ] && ! grep -qE -- "$pattern" "$tmp/err"; then
+    echo "FAIL $name: stderr lacks /$pattern/:"; cat "$tmp/err"; ok=0
+  fi
+  if [ "$empty" = yes ] && [ -s "$tmp/out" ]; then echo "FAIL $name: stdout not empty"; ok=0; fi
+  if [ "$empty" = yes ] && [ "$(wc -l <"$tmp/err")" -ne 1 ]; then
+    echo "FAIL $name: expected a one-line message, got:"; cat "$tmp/err"; ok=0
+  fi
+  if [ $ok -eq 1 ]; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
+}
+
+ex=$src/examples/grasps
+check "summary" 0 "" no -- "$ex/seed_grasp_II.json"
+grep -q "verdict: stable with or without friction" "$tmp/out" || { echo "FAIL summary verdict"; failed=$((failed + 1)); }
+check "json" 0 "" no -- "$ex/seed_grasp_II.json" --json
+grep -qE '"ranking_value": 3\.(5|49999)' "$tmp/out" || { echo "FAIL json ranking value"; cat "$tmp/out" | head -40; failed=$((failed + 1)); }
+grep -qiE 'nan|inf' "$tmp/out" && { echo "FAIL json has nan/inf"; failed=$((failed + 1)); }
+check "help" 0 "" no -- --help
+
+printf '{"contacts": [' >"$tmp/truncated.json"
+printf '\x00\x01\x02garbage' >"$tmp/binary.json"
+: >"$tmp/empty.json"
+# A valid two-finger pinch; each bad case below changes one thing in it.
+cat >"$tmp/base.json" <<'JSON'
+{"contacts": [
+ {"position": [0.03, 0, 0], "normal": [1, 0, 0], "principal_direction": [0, 0, 1],
+  "curvatures": [0, 33], "fingertip_radius": 0.01, "stiffness": [1000, 800, 800], "force": [-5, 0, 0]},
+ {"position": [-0.03, 0, 0], "normal": [-1, 0, 0], "principal_direction": [0, 0, 1],
+  "curvatures": [0, 33], "fingertip_radius": 0.01, "stiffness": [1000, 800, 800], "force": [5, 0, 0]}]}
+JSON
+variant() {  # variant NAME SED_EXPRESSION: a copy of base.json with the first match changed
+  sed "0,/$2/s//$3/" "$tmp/base.json" >"$tmp/$1.json"
+  cmp -s "$tmp/base.json" "$tmp/$1.json" && { echo "FAIL fixture $1 unchanged"; failed=$((failed + 1)); }
+}
+variant extra '"fingertip_radius": 0.01,' '"fingertip_radius": 0.01, "colour": "red",'
+variant nonunit '"normal": \[1, 0, 0\]' '"normal": [0.9, 0, 0]'
+variant negative '"stiffness": \[1000, 800, 800\]' '"stiffness": [1000, -800, 800]'
+variant conform '"fingertip_radius": 0.01' '"fingertip_curvature": 0'
+variant type '"force": \[-5, 0, 0\]' '"force": [-5, 0, "x"]'
+variant pulling '"force": \[-5, 0, 0\]' '"force": [5, 0, 0]'
+head -3 "$tmp/base.json" | sed 's/},$/}]}/' >"$tmp/single.json"
+printf '{"contacts": [{"position": [0, 0, 1e999]}]}' >"$tmp/overflow.json"
+check "base fixture" 0 "" no -- "$tmp/base.json"
+mkdir "$tmp/dir.json"
+
+check "missing file" 2 "nope.json: cannot open" yes -- "$tmp/nope.json"
+check "directory" 2 "is a directory" yes -- "$tmp/dir.json"
+check "truncated" 2 "not valid JSON" yes -- "$tmp/truncated.json"
+check "binary" 2 "not valid JSON" yes -- "$tmp/binary.json"
+check "empty" 2 "not valid JSON" yes -- "$tmp/empty.json"
+check "extra field" 2 "contacts\[0\]\.colour: unknown field" yes -- "$tmp/extra.json"
+check "non-unit normal" 2 "contacts\[0\]\.normal .* is not unit length" yes -- "$tmp/nonunit.json"
+check "negative stiffness" 2 "contacts\[0\]\.stiffness .* negative" yes -- "$tmp/negative.json"
+check "kappa + kappa_f = 0" 2 "contacts\[0\]\.curvatures\[0\] .* sum to zero" yes -- "$tmp/conform.json"
+check "pulling finger" 2 "contacts\[0\]\.force .* pulls the object" yes -- "$tmp/pulling.json"
+check "wrong type" 2 "contacts\[0\]\.force\[2\]: expected a number, got string" yes -- "$tmp/type.json"
+check "one contact" 2 "at least 2 contacts; got 1" yes -- "$tmp/single.json"
+check "non-finite" 2 "not valid JSON \(number overflow parsing '1e999'\)" yes -- "$tmp/overflow.json"
+check "unknown flag" 2 "--frobnicate" yes -- "$ex/seed_grasp_II.json" --frobnicate
+check "bad length" 2 "characteristic-length" yes -- "$ex/seed_grasp_II.json" --characteristic-length -1
+check "no argument" 2 "GRASP is required" yes --
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
