@@ -102,6 +102,15 @@ json ToJson(const stability::Matrix6d& m) {
   return rows;
 }
 
+const char* ToString(stability::OptimumLocation location) {
+  switch (location) {
+    case stability::OptimumLocation::kInterior: return "interior";
+    case stability::OptimumLocation::kVanishingForce: return "vanishing_force";
+    case stability::OptimumLocation::kSearchLimit: return "search_limit";
+  }
+  return "interior";
+}
+
 json Finite(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 json GripToJson(const stability::ForceScaleAnalysis& grip, double grip_force) {
@@ -117,12 +126,12 @@ json GripToJson(const stability::ForceScaleAnalysis& grip, double grip_force) {
     j["optimal_grip_force"] = *grip.optimal_scale * grip_force;
     j["optimal_scale"] = *grip.optimal_scale;
     j["optimal_ranking_value"] = grip.optimal_ranking_value;
-    j["optimum_at_search_limit"] = grip.optimum_at_search_limit;
+    j["optimum_location"] = ToString(grip.optimum_location);
   } else {
     j["optimal_grip_force"] = nullptr;
     j["optimal_scale"] = nullptr;
     j["optimal_ranking_value"] = nullptr;
-    j["optimum_at_search_limit"] = false;
+    j["optimum_location"] = nullptr;
   }
   return j;
 }
@@ -133,7 +142,7 @@ json ModelToJson(const stability::ModelAnalysis& m, double grip_force) {
   if (!m.defined) {
     j["reason"] = m.undefined_reason;
     for (const char* key : {"hessian", "eigenvalues", "min_eigenvalue", "ranking_value",
-                            "scaled_eigenvalues", "weakest_mode", "grip_force"}) {
+                            "scaled_eigenvalues", "weakest_mode", "force_range"}) {
       j[key] = nullptr;
     }
     j["stable"] = false;
@@ -154,7 +163,7 @@ json ModelToJson(const stability::ModelAnalysis& m, double grip_force) {
   j["stable"] = m.stable;
   j["ranking_value"] = Finite(m.ranking_value);
   j["ranking_excludes_spin_mode"] = m.modes.spin_mode_excluded;
-  j["grip_force"] = GripToJson(m.grip, grip_force);
+  j["force_range"] = GripToJson(m.grip, grip_force);
   return j;
 }
 
@@ -196,9 +205,18 @@ void FormatModel(std::ostringstream& out, const char* title, const stability::Mo
         << "\n";
   }
   if (m.grip.optimal_scale) {
-    out << "  optimal grip force: " << Num(*m.grip.optimal_scale * grip_force) << " N (λ_min "
-        << Num(m.grip.optimal_ranking_value) << " N/m"
-        << (m.grip.optimum_at_search_limit ? ", at the end of the searched range" : "") << ")\n";
+    out << "  optimal grip force: ";
+    if (m.grip.optimum_location == stability::OptimumLocation::kVanishingForce) {
+      out << "tends to 0 N (stiffest as the force vanishes; λ_min → "
+          << Num(m.grip.optimal_ranking_value) << " N/m)\n";
+    } else {
+      out << Num(*m.grip.optimal_scale * grip_force) << " N (λ_min "
+          << Num(m.grip.optimal_ranking_value) << " N/m"
+          << (m.grip.optimum_location == stability::OptimumLocation::kSearchLimit
+                  ? ", still rising at the top of the search"
+                  : "")
+          << ")\n";
+    }
   }
 }
 

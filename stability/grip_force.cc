@@ -95,8 +95,11 @@ ForceScaleAnalysis AnalyzeForceScale(const ForceScaledStiffness& H, double L,
     if (best < 0 || v > best_value) { best = i; best_value = v; }
   }
   double s_best = s[best];
-  result.optimum_at_search_limit = best + 1 == n || (best == 0 && probe.Slope(s[0]) < 0.0);
-  if (!result.optimum_at_search_limit) {
+  if (best + 1 == n) {
+    result.optimum_location = OptimumLocation::kSearchLimit;
+  } else if (best == 0 && probe.Slope(s[0]) < 0.0) {
+    result.optimum_location = OptimumLocation::kVanishingForce;
+  } else {
     double a = (best > 0 && stable[best - 1]) ? s[best - 1] : s[best];
     double b = stable[best + 1] ? s[best + 1] : s[best];
     if (a < b) {

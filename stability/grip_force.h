@@ -27,15 +27,20 @@ struct ForceScaleSearch {
   int points_per_decade{20};
 };
 
+/// Where the maximum of λ_min(H_L(s)) lies.
+enum class OptimumLocation {
+  kInterior,         ///< a true maximum inside the stable range.
+  kVanishingForce,   ///< at the bottom of the search: stiffest as the force tends to zero.
+  kSearchLimit,      ///< at the top of the search: still rising.
+};
+
 /// The result for one model (frictionless H^s or rolling H^r).
 struct ForceScaleAnalysis {
   std::vector<ScaleInterval> stable;  ///< where H(s) ≻ 0 (and Eq. 21 holds), ascending.
   /// The s maximising the ranking value λ_min(H_L(s)) over the stable scales; empty if none.
   std::optional<double> optimal_scale;
   double optimal_ranking_value{0};  ///< λ_min(H_L(s*)) (N/m).
-  /// The optimum is at an end of the search range: λ_min still rises towards it (at the
-  /// bottom: the grasp is stiffest as the force tends to zero).
-  bool optimum_at_search_limit{false};
+  OptimumLocation optimum_location{OptimumLocation::kInterior};
 };
 
 /// Scans the force scale of a stiffness model (see ForceScaledStiffness) with the

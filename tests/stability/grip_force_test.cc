@@ -90,7 +90,7 @@ TEST(GripForceTest, OptimumIsTheCorrectedClosedFormWhenRotationIsWeakest) {
   const ForceScaleAnalysis a = Analyze(e, false);
   ASSERT_TRUE(a.optimal_scale.has_value());
   EXPECT_NEAR(*a.optimal_scale * e.f_x, expected, 1e-9 * expected);
-  EXPECT_FALSE(a.optimum_at_search_limit);
+  EXPECT_EQ(a.optimum_location, OptimumLocation::kInterior);
 
   // k_y ≠ k_z: H44 (k_z) stays the weakest, its optimum is k_z's.
   e.k_y = 30;
@@ -134,7 +134,7 @@ TEST(GripForceTest, FrictionalOptimumAtVanishingForceIsFlagged) {
   // H^r of Grasp II only loses stiffness as the force grows: the best force tends to zero.
   const ForceScaleAnalysis a = Analyze(kGraspII, true);
   ASSERT_TRUE(a.optimal_scale.has_value());
-  EXPECT_TRUE(a.optimum_at_search_limit);
+  EXPECT_EQ(a.optimum_location, OptimumLocation::kVanishingForce);
   EXPECT_LE(*a.optimal_scale, 2e-6);
 }
 

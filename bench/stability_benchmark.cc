@@ -1,0 +1,93 @@
+// Stability evaluation against its baseline, a bare 6×6 symmetric eigen solve.
+// Run: build/bench/stability_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Eigenvalues>
+#include <random>
+
+#include "stability/grasp_analysis.h"
+#include "stability/grasp_stiffness.h"
+#include "stability/modal_analysis.h"
+#include "tests/stability/random_grasps.h"
+
+namespace {
+
+using grasp::stability::Contact;
+using grasp::stability::Matrix6d;
+
+std::vector<Contact> Grasp(int n) {
+  std::mt19937_64 rng(1000 + n);
+  grasp::stability::testing::RandomGraspOptions o;
+  o.contacts = n;
+  return grasp::stability::testing::RandomEquilibriumGrasp(rng, o);
+}
+
+// Baseline: Eigen's SelfAdjointEigenSolver on a 6×6 stiffness, eigenvectors included.
+void BM_BareEigenSolve6x6(benchmark::State& state) {
+  const Matrix6d H = grasp::stability::CalcFrictionlessStiffness(Grasp(5), Eigen::Vector3d::Zero());
+  Eigen::SelfAdjointEigenSolver<Matrix6d> solver;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(solver.compute(H));
+  }
+}
+BENCHMARK(BM_BareEigenSolve6x6);
+
+// Baseline: the same solve, eigenvalues only.
+void BM_BareEigenvalues6x6(benchmark::State& state) {
+  const Matrix6d H = grasp::stability::CalcFrictionlessStiffness(Grasp(5), Eigen::Vector3d::Zero());
+  Eigen::SelfAdjointEigenSolver<Matrix6d> solver;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(solver.compute(H, Eigen::EigenvaluesOnly));
+  }
+}
+BENCHMARK(BM_BareEigenvalues6x6);
+
+// H^s (Eqs. 16–20) from the contacts, then the ranking value λ_min(H_L): the planner's key.
+void BM_FrictionlessRankingValue(benchmark::State& state) {
+  const auto contacts = Grasp(static_cast<int>(state.range(0)));
+  const Eigen::Vector3d p_ref = Eigen::Vector3d::Zero();
+  const double L = grasp::stability::CalcCharacteristicLength(contacts, p_ref);
+  for (auto _ : state) {
+    const Matrix6d H = grasp::stability::CalcFrictionlessStiffness(contacts, p_ref);
+    benchmark::DoNotOptimize(grasp::stability::CalcRankingValue(H, L, std::nullopt));
+  }
+}
+BENCHMARK(BM_FrictionlessRankingValue)->Arg(3)->Arg(5);
+
+// H^s with the full eigen-analysis (eigenvectors, weakest mode, definiteness).
+void BM_FrictionlessModes(benchmark::State& state) {
+  const auto contacts = Grasp(static_cast<int>(state.range(0)));
+  const Eigen::Vector3d p_ref = Eigen::Vector3d::Zero();
+  const double L = grasp::stability::CalcCharacteristicLength(contacts, p_ref);
+  for (auto _ : state) {
+    const Matrix6d H = grasp::stability::CalcFrictionlessStiffness(contacts, p_ref);
+    benchmark::DoNotOptimize(grasp::stability::AnalyzeModes(H, L, std::nullopt));
+  }
+}
+BENCHMARK(BM_FrictionlessModes)->Arg(3)->Arg(5);
+
+// Everything grasp-stability reports except the grip-force scan: both models, slip, modes.
+void BM_AnalyzeGraspWithoutGripForce(benchmark::State& state) {
+  const auto contacts = Grasp(static_cast<int>(state.range(0)));
+  grasp::stability::GraspAnalysisOptions options;
+  options.analyze_grip_force = false;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(grasp::stability::AnalyzeGrasp(contacts, Eigen::Vector3d::Zero(), options));
+  }
+}
+BENCHMARK(BM_AnalyzeGraspWithoutGripForce)->Arg(3)->Arg(5);
+
+// The grip-force range and optimum of one model (the force-scale scan).
+void BM_GripForceScan(benchmark::State& state) {
+  const auto contacts = Grasp(static_cast<int>(state.range(0)));
+  const auto H = grasp::stability::MakeFrictionlessStiffness(contacts, Eigen::Vector3d::Zero());
+  const double L = grasp::stability::CalcCharacteristicLength(contacts, Eigen::Vector3d::Zero());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(grasp::stability::AnalyzeForceScale(H, L, std::nullopt));
+  }
+}
+BENCHMARK(BM_GripForceScan)->Arg(3)->Arg(5);
+
+}  // namespace
+
+BENCHMARK_MAIN();
