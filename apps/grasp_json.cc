@@ -141,8 +141,8 @@ json ModelToJson(const stability::ModelAnalysis& m, double grip_force) {
   j["defined"] = m.defined;
   if (!m.defined) {
     j["reason"] = m.undefined_reason;
-    for (const char* key : {"hessian", "eigenvalues", "min_eigenvalue", "ranking_value",
-                            "scaled_eigenvalues", "weakest_mode", "force_range"}) {
+    for (const char* key : {"hessian", "eigenvalues", "eigenvectors", "min_eigenvalue",
+                            "ranking_value", "scaled_eigenvalues", "weakest_mode", "force_range"}) {
       j[key] = nullptr;
     }
     j["stable"] = false;
@@ -151,12 +151,16 @@ json ModelToJson(const stability::ModelAnalysis& m, double grip_force) {
   if (m.hessian_finite) {
     j["hessian"] = ToJson(m.hessian);
     j["eigenvalues"] = ToJson(m.modes.eigenvalues);
+    j["eigenvectors"] = json::array();
+    for (int i = 0; i < 6; ++i) {
+      j["eigenvectors"].push_back(ToJson(stability::Vector6d(m.modes.eigenvectors.col(i))));
+    }
     j["min_eigenvalue"] = m.modes.min_eigenvalue;
     j["scaled_eigenvalues"] = ToJson(m.modes.scaled_eigenvalues);
     j["weakest_mode"] = ToJson(m.modes.weakest_mode);
   } else {
-    for (const char* key : {"hessian", "eigenvalues", "min_eigenvalue", "scaled_eigenvalues",
-                            "weakest_mode"}) {
+    for (const char* key : {"hessian", "eigenvalues", "eigenvectors", "min_eigenvalue",
+                            "scaled_eigenvalues", "weakest_mode"}) {
       j[key] = nullptr;
     }
   }

@@ -23,9 +23,9 @@ ModelAnalysis AnalyzeModel(const ForceScaledStiffness& H, double L,
   }
   if (m.hessian_finite) {
     m.hessian = H.At(1.0);
-    m.modes = AnalyzeModes(m.hessian, L, spin);
-    if (!m.hessian.allFinite()) m.hessian_finite = false;
+    m.hessian_finite = m.hessian.allFinite();
   }
+  if (m.hessian_finite) m.modes = AnalyzeModes(m.hessian, L, spin);
   m.stable = slip_ok && m.hessian_finite && m.modes.ranked_modes_positive_definite;
   m.ranking_value = (slip_ok && m.hessian_finite) ? m.modes.ranking_value
                                                   : -std::numeric_limits<double>::infinity();

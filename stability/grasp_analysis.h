@@ -47,7 +47,8 @@ struct ModelAnalysis {
   /// The frictionless model is defined only for normal contact forces.
   bool defined{false};
   std::string undefined_reason;
-  /// The Hessian is finite: false only when a slip margin of Eq. 21 is zero.
+  /// The Hessian is finite: false when a slip margin of Eq. 21 is exactly zero (H_kt is
+  /// then infinite) or the inputs overflow double precision.
   bool hessian_finite{false};
   Matrix6d hessian{Matrix6d::Zero()};  ///< raw SI about p_ref, translation first.
   ModalAnalysis modes;  ///< valid when defined && hessian_finite.

@@ -86,8 +86,12 @@ ForceScaledStiffness MakeFrictionlessStiffness(const std::vector<Contact>& conta
     const Vector6d e_z = Stack(Vector3d::Zero(), s.r_z);
     const double rho_a = 1.0 / (s.kappa_a + s.kappa_f);  // relative radius along r_z (m)
     const double rho_b = 1.0 / (s.kappa_b + s.kappa_f);  // relative radius along r_y (m)
-    const double kp_a = s.kappa_a * s.kappa_f * rho_a;   // κ'_a = κ_a κ_f / (κ_a + κ_f)
-    const double kp_b = s.kappa_b * s.kappa_f * rho_b;
+    // κ_f/(κ + κ_f) and κ/(κ + κ_f) are the fingertip's and the object's shares of the
+    // relative curvature; forming κ' from them cannot overflow for a point-like fingertip.
+    const double tip_a = s.kappa_f * rho_a, tip_b = s.kappa_f * rho_b;
+    const double obj_a = s.kappa_a * rho_a, obj_b = s.kappa_b * rho_b;
+    const double kp_a = s.kappa_a * tip_a;  // κ'_a = κ_a κ_f / (κ_a + κ_f)
+    const double kp_b = s.kappa_b * tip_b;
     const double f = s.f_x;
 
     // Eq. 19: H_kx = k_x [r_x; c × r_x][r_x; c × r_x]ᵀ.
@@ -103,16 +107,14 @@ ForceScaledStiffness MakeFrictionlessStiffness(const std::vector<Contact>& conta
     // Eq. 18 with its vectors [r_y; c × r_y + r_z/κ_f] = w_y + e_z/κ_f and
     // [r_z; c × r_z - r_y/κ_f] = w_z - e_y/κ_f, expanded so that the 1/κ_f² parts cancel
     // against the last term f_x/κ_f (r_y r_yᵀ + r_z r_zᵀ):
-    H.K1 += f * (-kp_b * Outer(w_y, w_y) - s.kappa_b * rho_b * SymOuter(e_z, w_y) +
-                 rho_b * Outer(e_z, e_z));
-    H.K1 += f * (-kp_a * Outer(w_z, w_z) + s.kappa_a * rho_a * SymOuter(e_y, w_z) +
-                 rho_a * Outer(e_y, e_y));
+    H.K1 += f * (-kp_b * Outer(w_y, w_y) - obj_b * SymOuter(e_z, w_y) + rho_b * Outer(e_z, e_z));
+    H.K1 += f * (-kp_a * Outer(w_z, w_z) + obj_a * SymOuter(e_y, w_z) + rho_a * Outer(e_y, e_y));
 
     // Eq. 20 with the vectors of Appendix A, [r_y; c × r_y - r_z/κ_b] and
     // [r_z; c × r_z + r_y/κ_a], multiplied through by κ'.
     const int index = static_cast<int>(i);
-    H.sliding.push_back({kp_b * w_y - s.kappa_f * rho_b * e_z, f, f * kp_b, s.k_y, index, 1});
-    H.sliding.push_back({kp_a * w_z + s.kappa_f * rho_a * e_y, f, f * kp_a, s.k_z, index, 2});
+    H.sliding.push_back({kp_b * w_y - tip_b * e_z, f, f * kp_b, s.k_y, index, 1});
+    H.sliding.push_back({kp_a * w_z + tip_a * e_y, f, f * kp_a, s.k_z, index, 2});
   }
   return H;
 }

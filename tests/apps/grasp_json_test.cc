@@ -123,6 +123,8 @@ TEST(GraspJsonTest, AnalysisJsonHasTheDocumentedKeysAndNoNonFiniteNumbers) {
     EXPECT_EQ(m.at("hessian").size(), 6u);
     EXPECT_EQ(m.at("hessian")[0].size(), 6u);
     EXPECT_EQ(m.at("eigenvalues").size(), 6u);
+    ASSERT_EQ(m.at("eigenvectors").size(), 6u);
+    EXPECT_EQ(m.at("eigenvectors")[5].size(), 6u);
     EXPECT_TRUE(m.at("min_eigenvalue").is_number());
     EXPECT_TRUE(m.at("stable").is_boolean());
     EXPECT_TRUE(m.at("ranking_value").is_number());
