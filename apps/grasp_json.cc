@@ -146,6 +146,7 @@ json ModelToJson(const stability::ModelAnalysis& m, double grip_force) {
       j[key] = nullptr;
     }
     j["stable"] = false;
+    j["stable_excluding_spin"] = false;
     return j;
   }
   if (m.hessian_finite) {
@@ -165,6 +166,7 @@ json ModelToJson(const stability::ModelAnalysis& m, double grip_force) {
     }
   }
   j["stable"] = m.stable;
+  j["stable_excluding_spin"] = m.stable_excluding_spin;
   j["ranking_value"] = Finite(m.ranking_value);
   j["ranking_excludes_spin_mode"] = m.modes.spin_mode_excluded;
   j["force_range"] = GripToJson(m.grip, grip_force);
@@ -199,7 +201,11 @@ void FormatModel(std::ostringstream& out, const char* title, const stability::Mo
   }
   out << "  ranking value λ_min(H_L): " << Num(m.ranking_value) << " N/m"
       << (m.modes.spin_mode_excluded ? " (spin about the grasp axis excluded)" : "") << "\n";
-  out << "  stable: " << (m.stable ? "yes" : "no") << "\n";
+  out << "  stable (H ≻ 0): " << (m.stable ? "yes" : "no");
+  if (m.modes.spin_mode_excluded) {
+    out << "; excluding the spin: " << (m.stable_excluding_spin ? "yes" : "no");
+  }
+  out << "\n";
   if (m.grip.stable.empty()) {
     out << "  stable grip force: none in the searched range\n";
   }
@@ -297,6 +303,8 @@ json AnalysisToJson(const stability::GraspAnalysis& a) {
   j["frictional"] = ModelToJson(a.frictional, a.grip_force);
   j["difference"] = a.difference ? ToJson(*a.difference) : json(nullptr);
   j["verdict"] = stability::ToString(a.verdict);
+  j["verdict_excluding_spin"] =
+      a.verdict_excluding_spin ? json(stability::ToString(*a.verdict_excluding_spin)) : json(nullptr);
   j["spin_mode"] = a.spin_mode ? ToJson(*a.spin_mode) : json(nullptr);
   j["warnings"] = a.warnings;
   return j;
@@ -326,8 +334,10 @@ std::string FormatAnalysis(const stability::GraspAnalysis& a) {
            "models (no torsion in the spring model) and is left out of the ranking\n";
   }
   for (const auto& w : a.warnings) out << "warning: " << w << "\n";
-  out << "verdict: " << stability::ToString(a.verdict)
-      << (a.spin_mode ? " (on the modes other than the spin)" : "") << "\n";
+  out << "verdict: " << stability::ToString(a.verdict) << "\n";
+  if (a.verdict_excluding_spin) {
+    out << "verdict excluding the spin: " << stability::ToString(*a.verdict_excluding_spin) << "\n";
+  }
   return out.str();
 }
 

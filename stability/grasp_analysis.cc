@@ -26,11 +26,18 @@ ModelAnalysis AnalyzeModel(const ForceScaledStiffness& H, double L,
     m.hessian_finite = m.hessian.allFinite();
   }
   if (m.hessian_finite) m.modes = AnalyzeModes(m.hessian, L, spin);
-  m.stable = slip_ok && m.hessian_finite && m.modes.ranked_modes_positive_definite;
+  m.stable = slip_ok && m.hessian_finite && m.modes.positive_definite;
+  m.stable_excluding_spin = slip_ok && m.hessian_finite && m.modes.ranked_modes_positive_definite;
   m.ranking_value = (slip_ok && m.hessian_finite) ? m.modes.ranking_value
                                                   : -std::numeric_limits<double>::infinity();
   if (options.analyze_grip_force) m.grip = AnalyzeForceScale(H, L, spin, options.force_search);
   return m;
+}
+
+Verdict VerdictOf(bool frictionless_stable, bool frictional_stable) {
+  if (frictionless_stable) return Verdict::kStableWithOrWithoutFriction;
+  if (frictional_stable) return Verdict::kStableWithFriction;
+  return Verdict::kUnstable;
 }
 
 }  // namespace
@@ -118,12 +125,10 @@ GraspAnalysis AnalyzeGrasp(const std::vector<Contact>& contacts, const Vector3d&
   if (g.frictionless.defined && g.frictionless.hessian_finite) {
     g.difference = g.frictional.hessian - g.frictionless.hessian;  // Eq. 24
   }
-  if (g.frictionless.stable) {
-    g.verdict = Verdict::kStableWithOrWithoutFriction;
-  } else if (g.frictional.stable) {
-    g.verdict = Verdict::kStableWithFriction;
-  } else {
-    g.verdict = Verdict::kUnstable;
+  g.verdict = VerdictOf(g.frictionless.stable, g.frictional.stable);
+  if (g.spin_mode) {
+    g.verdict_excluding_spin =
+        VerdictOf(g.frictionless.stable_excluding_spin, g.frictional.stable_excluding_spin);
   }
   return g;
 }

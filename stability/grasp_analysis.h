@@ -52,8 +52,11 @@ struct ModelAnalysis {
   bool hessian_finite{false};
   Matrix6d hessian{Matrix6d::Zero()};  ///< raw SI about p_ref, translation first.
   ModalAnalysis modes;  ///< valid when defined && hessian_finite.
-  /// H ≻ 0 on the ranked modes and, for H^s, Eq. 21 at every contact.
+  /// H ≻ 0 (all six modes) and, for H^s, Eq. 21 at every contact. Never true for collinear
+  /// contacts, whose spin about their line has zero stiffness.
   bool stable{false};
+  /// As `stable` but on the ranked modes: for collinear contacts, all but the spin.
+  bool stable_excluding_spin{false};
   /// modes.ranking_value, or -∞ when a contact violates Eq. 21 (the seed: λ(H^s) = -∞).
   double ranking_value{0};
   ForceScaleAnalysis grip;  ///< force-scale analysis (when requested).
@@ -74,7 +77,9 @@ struct GraspAnalysis {
   std::vector<int> slip_unstable_contacts;  ///< 0-based, contacts violating Eq. 21.
   /// H^d = H^r - H^s (Eq. 24) and its eigenvalues; set when both are defined and finite.
   std::optional<Matrix6d> difference;
-  Verdict verdict{Verdict::kUnstable};
+  Verdict verdict{Verdict::kUnstable};  ///< from `stable` of both models.
+  /// For collinear contacts (spin_mode set): the verdict on the modes other than the spin.
+  std::optional<Verdict> verdict_excluding_spin;
   /// Conditions the caller should pass on to a user (not errors): far from equilibrium,
   /// interpenetrating curvatures, and the like.
   std::vector<std::string> warnings;

@@ -112,6 +112,34 @@ TEST(GraspAnalysisTest, TwoFingerPinchIsRankedWithoutItsSpin) {
   EXPECT_TRUE(a.frictional.modes.spin_mode_excluded);
   EXPECT_FALSE(a.frictional.modes.positive_definite);
   EXPECT_GT(a.frictional.ranking_value, a.frictional.modes.scaled_eigenvalues[0]);
+  // Strictly, no two-finger grasp is stable (ERRATA); on the other five modes it can be.
+  EXPECT_FALSE(a.frictional.stable);
+  EXPECT_EQ(a.verdict, Verdict::kUnstable);
+  ASSERT_TRUE(a.verdict_excluding_spin.has_value());
+  EXPECT_EQ(a.frictional.stable_excluding_spin, a.frictional.ranking_value > 0);
+}
+
+TEST(GraspAnalysisTest, PinchAcrossACanIsStableWithFrictionApartFromTheSpin) {
+  // 5 N across a 60 mm can with 10 mm tips: frictionless, the fingers slide round the can
+  // (λ < 0 along the circumference); with friction, only the spin is free.
+  std::vector<Contact> c(2);
+  for (int i = 0; i < 2; ++i) {
+    const double side = i == 0 ? 1.0 : -1.0;
+    c[i].p_OC = Vector3d(0.03 * side, 0, 0);
+    c[i].nhat_C = Vector3d(side, 0, 0);
+    c[i].d1_C = Vector3d(0, 0, 1);
+    c[i].kappa1 = 0.0;
+    c[i].kappa2 = 1 / 0.03;
+    c[i].kappa_f = 100;
+    c[i].k_C = Vector3d(1000, 1000, 1000);
+    c[i].f_C = Vector3d(-5 * side, 0, 0);
+  }
+  const GraspAnalysis a = AnalyzeGrasp(c, Vector3d::Zero());
+  EXPECT_EQ(a.verdict, Verdict::kUnstable);
+  ASSERT_TRUE(a.verdict_excluding_spin.has_value());
+  EXPECT_EQ(*a.verdict_excluding_spin, Verdict::kStableWithFriction);
+  EXPECT_LT(a.frictionless.ranking_value, 0.0);
+  EXPECT_TRUE(a.frictional.stable_excluding_spin);
 }
 
 TEST(GraspAnalysisTest, ReferencePointDoesNotChangeTheVerdict) {
