@@ -1,7 +1,8 @@
 # grasp::geometry — mesh loading (assimp), validation, sampling, curvature, FCL clearance.
-# The module's sources arrive with issue 3; until then this target only carries the
-# dependencies, so that configuring the project proves they are installed.
-add_library(grasp_geometry INTERFACE)
+add_library(grasp_geometry
+  mesh_loader.cc
+  mesh_validation.cc)
 add_library(grasp::geometry ALIAS grasp_geometry)
-target_include_directories(grasp_geometry INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(grasp_geometry INTERFACE Eigen3::Eigen assimp::assimp fcl ccd)
+target_include_directories(grasp_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(grasp_geometry PUBLIC Eigen3::Eigen PRIVATE assimp::assimp)
+# FCL and libccd join with the clearance code (issue 3); the planner target carries them.

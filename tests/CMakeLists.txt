@@ -23,3 +23,18 @@ target_compile_definitions(grasp_json_test PRIVATE GRASP_SOURCE_DIR="${PROJECT_S
 add_test(NAME grasp_stability_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_stability_cli_test.sh
                  $<TARGET_FILE:grasp-stability> ${PROJECT_SOURCE_DIR})
+
+add_library(grasp_geometry_test_support geometry/analytic_meshes.cc)
+target_include_directories(grasp_geometry_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(grasp_geometry_test_support PUBLIC grasp::geometry)
+
+function(grasp_add_geometry_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE grasp_geometry_test_support assimp::assimp GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+grasp_add_geometry_test(mesh_validation_test geometry/mesh_validation_test.cc)
+grasp_add_geometry_test(mesh_loader_test geometry/mesh_loader_test.cc)
+grasp_add_geometry_test(ycb_meshes_test geometry/ycb_meshes_test.cc)

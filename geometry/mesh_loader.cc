@@ -1,0 +1,249 @@
+#include "geometry/mesh_loader.h"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace grasp::geometry {
+namespace {
+
+[[noreturn]] void Fail(const std::string& name, const std::string& what) {
+  throw std::invalid_argument(name + ": " + what);
+}
+
+/// Raw geometry gathered from a scene, before welding.
+struct Soup {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector3i> faces;
+  MeshLoadReport report;
+};
+
+void CollectNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, double scale,
+                 Soup* soup) {
+  const aiMatrix4x4 transform = parent * node.mTransformation;
+  for (unsigned m = 0; m < node.mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
+    ++soup->report.meshes;
+    const int base = static_cast<int>(soup->points.size());
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      const aiVector3D p = transform * mesh.mVertices[v];
+      soup->points.emplace_back(scale * p.x, scale * p.y, scale * p.z);
+    }
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices != 3) {  // points and lines (polygons were triangulated)
+        ++soup->report.points_and_lines;
+        continue;
+      }
+      soup->faces.emplace_back(base + static_cast<int>(face.mIndices[0]),
+                               base + static_cast<int>(face.mIndices[1]),
+                               base + static_cast<int>(face.mIndices[2]));
+    }
+  }
+  for (unsigned c = 0; c < node.mNumChildren; ++c) {
+    CollectNode(scene, *node.mChildren[c], transform, scale, soup);
+  }
+}
+
+void CheckOptions(const std::string& name, const MeshLoadOptions& options) {
+  if (!(options.scale_to_m > 0.0) || !std::isfinite(options.scale_to_m)) {
+    std::ostringstream out;
+    out << "scale " << options.scale_to_m << " must be positive and finite";
+    Fail(name, out.str());
+  }
+}
+
+constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_SortByPType;
+
+LoadedMesh FromScene(const aiScene* scene, const Assimp::Importer& importer,
+                     const std::string& name, const MeshLoadOptions& options) {
+  if (scene == nullptr) Fail(name, std::string("cannot import: ") + importer.GetErrorString());
+  if (scene->mRootNode == nullptr || scene->mNumMeshes == 0) Fail(name, "the scene has no meshes");
+  Soup soup;
+  CollectNode(*scene, *scene->mRootNode, aiMatrix4x4(), options.scale_to_m, &soup);
+  if (soup.faces.empty()) {
+    Fail(name, soup.report.points_and_lines > 0
+                   ? "the scene has only points or lines, no triangles"
+                   : "the scene has no triangles");
+  }
+  Eigen::MatrixX3d V(soup.points.size(), 3);
+  for (std::size_t i = 0; i < soup.points.size(); ++i) V.row(i) = soup.points[i].transpose();
+  Eigen::MatrixX3i F(soup.faces.size(), 3);
+  for (std::size_t i = 0; i < soup.faces.size(); ++i) F.row(i) = soup.faces[i].transpose();
+  LoadedMesh loaded = MakeMesh(V, F, name);
+  MeshLoadReport& report = loaded.report;
+  report.meshes = soup.report.meshes;
+  report.points_and_lines = soup.report.points_and_lines;
+  if (report.points_and_lines > 0) {
+    report.warnings.push_back(std::to_string(report.points_and_lines) +
+                              " point and line primitives ignored");
+  }
+  return loaded;
+}
+
+struct PositionHash {
+  std::size_t operator()(const Eigen::Vector3d& p) const {
+    std::size_t h = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double x = p[i] + 0.0;  // -0.0 and 0.0 weld together
+      std::uint64_t bits;
+      std::memcpy(&bits, &x, sizeof bits);
+      h ^= std::hash<std::uint64_t>()(bits) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    }
+    return h;
+  }
+};
+
+struct PositionEqual {
+  bool operator()(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const { return a == b; }
+};
+
+}  // namespace
+
+double MetresPer(LengthUnit unit) {
+  switch (unit) {
+    case LengthUnit::kMetre: return 1.0;
+    case LengthUnit::kCentimetre: return 0.01;
+    case LengthUnit::kMillimetre: return 0.001;
+    case LengthUnit::kInch: return 0.0254;
+  }
+  return 1.0;
+}
+
+LengthUnit ParseLengthUnit(const std::string& name) {
+  if (name == "m") return LengthUnit::kMetre;
+  if (name == "cm") return LengthUnit::kCentimetre;
+  if (name == "mm") return LengthUnit::kMillimetre;
+  if (name == "in") return LengthUnit::kInch;
+  throw std::invalid_argument("unknown length unit '" + name + "' (use m, cm, mm or in)");
+}
+
+LoadedMesh MakeMesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const std::string& name) {
+  if (!V.allFinite()) {
+    for (Eigen::Index i = 0; i < V.rows(); ++i) {
+      if (!V.row(i).allFinite()) Fail(name, "vertex " + std::to_string(i) + " has a non-finite coordinate");
+    }
+  }
+  if (F.rows() == 0) Fail(name, "the mesh has no triangles");
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      if (F(f, k) < 0 || F(f, k) >= V.rows()) {
+        Fail(name, "face " + std::to_string(f) + " refers to vertex " + std::to_string(F(f, k)) +
+                       ", but there are " + std::to_string(V.rows()));
+      }
+    }
+  }
+
+  // Weld vertices at identical positions (assimp joins only vertices identical in every
+  // attribute, so a seam in the texture or normals would otherwise cut the surface). Only
+  // vertices that a face uses are kept.
+  LoadedMesh out;
+  std::unordered_map<Eigen::Vector3d, int, PositionHash, PositionEqual> index_of;
+  std::vector<int> remap(V.rows(), -1);
+  std::vector<Eigen::Vector3d> kept;
+  int used = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int v = F(f, k);
+      if (remap[v] >= 0) continue;
+      ++used;
+      const Eigen::Vector3d p = V.row(v).transpose();
+      const auto [it, inserted] = index_of.emplace(p, static_cast<int>(kept.size()));
+      if (inserted) kept.push_back(p);
+      remap[v] = it->second;
+    }
+  }
+  out.report.duplicate_vertices = used - static_cast<int>(kept.size());
+
+  Eigen::Vector3d lo = kept.front(), hi = kept.front();
+  for (const auto& p : kept) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
+  const double diagonal = (hi - lo).norm();
+  // Twice the area below this is rounding: the face is a sliver of zero area.
+  const double area_floor = 1e-14 * diagonal * diagonal;
+
+  std::vector<Eigen::Vector3i> faces;
+  faces.reserve(F.rows());
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3i t(remap[F(f, 0)], remap[F(f, 1)], remap[F(f, 2)]);
+    const bool repeated = t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+    if (repeated || (kept[t[1]] - kept[t[0]]).cross(kept[t[2]] - kept[t[0]]).norm() <= area_floor) {
+      ++out.report.degenerate_faces;
+      continue;
+    }
+    faces.push_back(t);
+  }
+  if (faces.empty()) Fail(name, "every face is degenerate (zero area)");
+
+  // Drop vertices that only degenerate faces used.
+  std::vector<int> compact(kept.size(), -1);
+  int n = 0;
+  for (const auto& t : faces) {
+    for (int k = 0; k < 3; ++k) {
+      if (compact[t[k]] < 0) compact[t[k]] = n++;
+    }
+  }
+  out.mesh.V.resize(n, 3);
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    if (compact[i] >= 0) out.mesh.V.row(compact[i]) = kept[i].transpose();
+  }
+  out.mesh.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    out.mesh.F.row(f) << compact[faces[f][0]], compact[faces[f][1]], compact[faces[f][2]];
+  }
+
+  if (out.report.degenerate_faces > 0) {
+    out.report.warnings.push_back(std::to_string(out.report.degenerate_faces) +
+                                  " degenerate faces (repeated vertex or zero area) dropped");
+  }
+  std::ostringstream size;
+  size.precision(3);
+  if (diagonal > kLargeObjectSize) {
+    size << "the object is " << diagonal << " m across (bounding-box diagonal): if the file is "
+         << "in millimetres, load it with units mm";
+    out.report.warnings.push_back(size.str());
+  } else if (diagonal < kTinyObjectSize) {
+    size << "the object is only " << diagonal * 1000 << " mm across (bounding-box diagonal): "
+         << "check the units";
+    out.report.warnings.push_back(size.str());
+  }
+  return out;
+}
+
+LoadedMesh LoadMesh(const std::string& path, const MeshLoadOptions& options) {
+  namespace fs = std::filesystem;
+  CheckOptions(path, options);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) Fail(path, "no such file");
+  if (fs::is_directory(path, ec)) Fail(path, "is a directory, not a mesh file");
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) Fail(path, "cannot open for reading (permissions?)");
+    if (probe.peek() == std::ifstream::traits_type::eof()) Fail(path, "is empty");
+  }
+  Assimp::Importer importer;
+  const std::string extension = fs::path(path).extension().string();
+  if (extension.empty() || !importer.IsExtensionSupported(extension)) {
+    Fail(path, "unsupported format '" + extension + "' (assimp imports obj, stl, ply, off, gltf, glb, dae, 3mf, fbx and more)");
+  }
+  const aiScene* scene = importer.ReadFile(path, kImportFlags);
+  return FromScene(scene, importer, path, options);
+}
+
+LoadedMesh LoadMeshFromMemory(const void* data, std::size_t size, const std::string& format_hint,
+                              const std::string& name, const MeshLoadOptions& options) {
+  CheckOptions(name, options);
+  if (data == nullptr || size == 0) Fail(name, "is empty");
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFileFromMemory(data, size, kImportFlags, format_hint.c_str());
+  return FromScene(scene, importer, name, options);
+}
+
+}  // namespace grasp::geometry
