@@ -1,7 +1,9 @@
 # grasp::geometry — mesh loading (assimp), validation, sampling, curvature, FCL clearance.
 add_library(grasp_geometry
   mesh_loader.cc
-  mesh_validation.cc)
+  mesh_validation.cc
+  vertex_grid.cc
+  curvature.cc)
 add_library(grasp::geometry ALIAS grasp_geometry)
 target_include_directories(grasp_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grasp_geometry PUBLIC Eigen3::Eigen PRIVATE assimp::assimp)

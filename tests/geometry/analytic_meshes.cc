@@ -1,6 +1,7 @@
 #include "tests/geometry/analytic_meshes.h"
 
 #include <cmath>
+#include <array>
 #include <map>
 #include <utility>
 #include <vector>
@@ -74,6 +75,57 @@ TriangleMesh MakeTorus(double R, double r, int n_major, int n_minor) {
   auto id = [&](int i, int j) { return (i % n_major) * n_minor + (j % n_minor); };
   for (int i = 0; i < n_major; ++i) {
     for (int j = 0; j < n_minor; ++j) {
+      f.emplace_back(id(i, j), id(i + 1, j), id(i + 1, j + 1));
+      f.emplace_back(id(i, j), id(i + 1, j + 1), id(i, j + 1));
+    }
+  }
+  return FromLists(v, f);
+}
+
+TriangleMesh MakeCubeSphere(int n) {
+  // Lattice points (i, j, k) ∈ {-n, -n+2, ..., n}³ on the cube's surface, shared by index.
+  std::map<std::array<int, 3>, int> index;
+  std::vector<Eigen::Vector3d> v;
+  auto id = [&](std::array<int, 3> key) {
+    const auto it = index.find(key);
+    if (it != index.end()) return it->second;
+    v.push_back(Eigen::Vector3d(key[0], key[1], key[2]).normalized());
+    return index[key] = static_cast<int>(v.size()) - 1;
+  };
+  std::vector<Eigen::Vector3i> f;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side : {-n, n}) {
+      for (int a = -n; a < n; a += 2) {
+        for (int b = -n; b < n; b += 2) {
+          auto at = [&](int p, int q) {
+            std::array<int, 3> key{};
+            key[axis] = side;
+            key[(axis + 1) % 3] = p;
+            key[(axis + 2) % 3] = q;
+            return id(key);
+          };
+          const int c00 = at(a, b), c10 = at(a + 2, b), c11 = at(a + 2, b + 2), c01 = at(a, b + 2);
+          f.emplace_back(c00, c10, c11);
+          f.emplace_back(c00, c11, c01);
+        }
+      }
+    }
+  }
+  return FromLists(v, f);
+}
+
+TriangleMesh MakeTube(double r, double h, int n_around, int n_along) {
+  std::vector<Eigen::Vector3d> v;
+  std::vector<Eigen::Vector3i> f;
+  for (int j = 0; j <= n_along; ++j) {
+    for (int i = 0; i < n_around; ++i) {
+      const double u = 2 * M_PI * i / n_around;
+      v.emplace_back(r * std::cos(u), r * std::sin(u), -h / 2 + h * j / n_along);
+    }
+  }
+  auto id = [&](int i, int j) { return j * n_around + (i % n_around); };
+  for (int j = 0; j < n_along; ++j) {
+    for (int i = 0; i < n_around; ++i) {
       f.emplace_back(id(i, j), id(i + 1, j), id(i + 1, j + 1));
       f.emplace_back(id(i, j), id(i + 1, j + 1), id(i, j + 1));
     }
