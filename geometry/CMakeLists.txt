@@ -3,7 +3,8 @@ add_library(grasp_geometry
   mesh_loader.cc
   mesh_validation.cc
   vertex_grid.cc
-  curvature.cc)
+  curvature.cc
+  surface_query.cc)
 add_library(grasp::geometry ALIAS grasp_geometry)
 target_include_directories(grasp_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grasp_geometry PUBLIC Eigen3::Eigen PRIVATE assimp::assimp)

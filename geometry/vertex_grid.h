@@ -18,7 +18,9 @@ class PointGrid {
   template <typename Visit>
   void ForEachWithin(const Eigen::Vector3d& p, double radius, Visit&& visit) const {
     const double r2 = radius * radius;
-    const Eigen::Vector3i lo = CellOf(p.array() - radius), hi = CellOf(p.array() + radius);
+    // Only cells that can hold points: a far or wide query visits at most the occupied box.
+    const Eigen::Vector3i lo = CellOf(p.array() - radius).cwiseMax(lo_);
+    const Eigen::Vector3i hi = CellOf(p.array() + radius).cwiseMin(hi_);
     for (int x = lo.x(); x <= hi.x(); ++x) {
       for (int y = lo.y(); y <= hi.y(); ++y) {
         for (int z = lo.z(); z <= hi.z(); ++z) {
@@ -44,6 +46,7 @@ class PointGrid {
 
   const Eigen::MatrixX3d& points_;
   double cell_;
+  Eigen::Vector3i lo_{Eigen::Vector3i::Zero()}, hi_{-Eigen::Vector3i::Ones()};  // occupied cells
   std::unordered_map<long long, std::vector<int>> cells_;
 };
 

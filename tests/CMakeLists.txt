@@ -42,3 +42,4 @@ add_test(NAME grasp_inspect_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_inspect_cli_test.sh
                  $<TARGET_FILE:grasp-inspect> ${PROJECT_SOURCE_DIR}/../shared/meshes)
 grasp_add_geometry_test(curvature_test geometry/curvature_test.cc)
+grasp_add_geometry_test(surface_query_test geometry/surface_query_test.cc)

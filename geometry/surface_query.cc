@@ -1,0 +1,145 @@
+#include "geometry/surface_query.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace grasp::geometry {
+
+using Eigen::Vector3d;
+
+Vector3d ClosestPointOnTriangle(const Vector3d& p, const Vector3d& a, const Vector3d& b, const Vector3d& c) {
+  const Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  const Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+Vector3d ClosestPointOnSegment(const Vector3d& p, const Vector3d& a, const Vector3d& b) {
+  const Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  if (len2 == 0.0) return a;
+  return a + std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) * ab;
+}
+
+SurfaceQuery::SurfaceQuery(const TriangleMesh& mesh) : mesh_(mesh) {
+  faces_of_vertex_.resize(mesh.num_vertices());
+  std::map<std::pair<int, int>, int> faces_of_edge;
+  face_normals_.resize(mesh.num_faces(), 3);
+  face_areas_.resize(mesh.num_faces());
+  face_on_boundary_.assign(mesh.num_faces(), 0);
+  double edge_sum = 0.0;
+  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) {
+    const Vector3d area_normal = (mesh.Corner(f, 1) - mesh.Corner(f, 0)).cross(mesh.Corner(f, 2) - mesh.Corner(f, 0));
+    face_areas_[f] = 0.5 * area_normal.norm();
+    face_normals_.row(f) = area_normal.normalized().transpose();
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
+      faces_of_vertex_[a].push_back(static_cast<int>(f));
+      ++faces_of_edge[std::minmax(a, b)];
+      const double length = (mesh.V.row(a) - mesh.V.row(b)).norm();
+      max_edge_ = std::max(max_edge_, length);
+      edge_sum += length;
+    }
+  }
+  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      if (faces_of_edge[std::minmax(mesh.F(f, k), mesh.F(f, (k + 1) % 3))] == 1) face_on_boundary_[f] = 1;
+    }
+  }
+  const double mean_edge = edge_sum / (3.0 * static_cast<double>(std::max<Eigen::Index>(1, mesh.num_faces())));
+  vertex_grid_ = std::make_unique<PointGrid>(mesh.V, 2.0 * mean_edge);
+}
+
+SurfacePoint SurfaceQuery::Project(const Vector3d& p) const {
+  // The nearest vertex bounds the distance d to the surface; every face holding a point
+  // within d has all its vertices within d + (longest edge).
+  double search = 2.0 * max_edge_;
+  double nearest2 = std::numeric_limits<double>::infinity();
+  for (int attempt = 0; attempt < 64 && !std::isfinite(nearest2); ++attempt) {
+    vertex_grid_->ForEachWithin(p, search, [&](int, double d2) { nearest2 = std::min(nearest2, d2); });
+    search *= 2.0;
+  }
+  SurfacePoint best;
+  best.distance = std::numeric_limits<double>::infinity();
+  const double reach = std::sqrt(nearest2) + max_edge_;
+  vertex_grid_->ForEachWithin(p, reach, [&](int v, double) {
+    for (int f : faces_of_vertex_[v]) {
+      const Vector3d q = ClosestPointOnTriangle(p, mesh_.Corner(f, 0), mesh_.Corner(f, 1), mesh_.Corner(f, 2));
+      const double d = (q - p).norm();
+      if (d < best.distance) best = {q, f, d};
+    }
+  });
+  return best;
+}
+
+std::vector<int> SurfaceQuery::FacesWithin(const Vector3d& p, double radius) const {
+  // A face with a point within the radius has all its vertices within radius + longest edge.
+  std::vector<int> faces;
+  vertex_grid_->ForEachWithin(p, radius + max_edge_, [&](int v, double) {
+    for (int f : faces_of_vertex_[v]) faces.push_back(f);
+  });
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  faces.erase(std::remove_if(faces.begin(), faces.end(),
+                             [&](int f) {
+                               return (ClosestPointOnTriangle(p, mesh_.Corner(f, 0), mesh_.Corner(f, 1), mesh_.Corner(f, 2)) - p)
+                                          .norm() > radius;
+                             }),
+              faces.end());
+  return faces;
+}
+
+bool SurfaceQuery::NearCrease(const Vector3d& p, double radius) const {
+  const std::vector<int> faces = FacesWithin(p, radius);
+  if (faces.empty()) return false;
+  Vector3d mean = Vector3d::Zero();
+  double total = 0.0;
+  for (int f : faces) {
+    if (face_on_boundary_[f]) return true;
+    mean += face_areas_[f] * face_normals_.row(f).transpose();
+    total += face_areas_[f];
+  }
+  // 2-means on the unit sphere, seeded with the normal farthest from the mean and the
+  // normal farthest from that one.
+  auto farthest_from = [&](const Vector3d& d) {
+    int best = faces[0];
+    for (int f : faces) {
+      if (face_normals_.row(f).dot(d) < face_normals_.row(best).dot(d)) best = f;
+    }
+    return Vector3d(face_normals_.row(best).transpose());
+  };
+  Vector3d c1 = farthest_from(mean.normalized());
+  Vector3d c0 = farthest_from(c1);
+  double share0 = 0.0, share1 = 0.0;
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    Vector3d s0 = Vector3d::Zero(), s1 = Vector3d::Zero();
+    share0 = share1 = 0.0;
+    for (int f : faces) {
+      const Vector3d n = face_normals_.row(f).transpose();
+      if (n.dot(c0) >= n.dot(c1)) { s0 += face_areas_[f] * n; share0 += face_areas_[f]; }
+      else { s1 += face_areas_[f] * n; share1 += face_areas_[f]; }
+    }
+    if (share0 == 0.0 || share1 == 0.0) return false;
+    c0 = s0.normalized();
+    c1 = s1.normalized();
+  }
+  const double separation_deg = std::acos(std::clamp(c0.dot(c1), -1.0, 1.0)) * 180.0 / M_PI;
+  return separation_deg > kCreaseAngleDeg && std::min(share0, share1) >= kCreaseMinShare * total;
+}
+
+}  // namespace grasp::geometry

@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// Point queries on a mesh surface: the nearest surface point, and creases nearby.
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "geometry/triangle_mesh.h"
+#include "geometry/vertex_grid.h"
+
+namespace grasp::geometry {
+
+/// The closest point to p on triangle (a, b, c) (Ericson, Real-Time Collision Detection §5.1.5).
+Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+/// The closest point to p on the segment [a, b].
+Eigen::Vector3d ClosestPointOnSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+/// The crease test at fingertip scale (NearCrease()): the faces within the fingertip radius
+/// of a point are split into two groups by their normals (area-weighted 2-means on the
+/// sphere); the point is near a crease when each group holds at least kCreaseMinShare of
+/// the area and their mean normals differ by more than kCreaseAngleDeg. A box edge or a
+/// can's rim gives two groups about 90° apart. A smooth patch whose normals fill a cone of
+/// half-angle α separates by only about 0.85 α, so it stays clear of the threshold until
+/// the fingertip is nearly as large as the surface's radius of curvature, where the
+/// curvature model of the contact fails too. Area weights keep the slivers of decimated
+/// scans, whose single-edge dihedral angles often exceed 60°, from counting.
+inline constexpr double kCreaseAngleDeg = 45.0;
+inline constexpr double kCreaseMinShare = 0.15;
+
+struct SurfacePoint {
+  Eigen::Vector3d p_OS{Eigen::Vector3d::Zero()};  ///< closest surface point (m, in O).
+  Eigen::Index face{-1};  ///< the face it lies on.
+  double distance{0};     ///< from the query (m).
+};
+
+/// Built once per mesh; queries are const and thread-safe.
+class SurfaceQuery {
+ public:
+  /// @param mesh  kept by reference; it must outlive the query object.
+  explicit SurfaceQuery(const TriangleMesh& mesh);
+  SurfaceQuery(const SurfaceQuery&) = delete;  // its grids refer to its own arrays
+  SurfaceQuery& operator=(const SurfaceQuery&) = delete;
+
+  /// The closest point of the surface to p (exact: every face that could hold it is checked).
+  SurfacePoint Project(const Eigen::Vector3d& p) const;
+
+  /// True when the surface within `radius` (m, the fingertip radius) of p has a crease (see
+  /// kCreaseAngleDeg); boundary edges within the radius count as one too.
+  bool NearCrease(const Eigen::Vector3d& p, double radius) const;
+
+  /// The faces with a point within `radius` of p (exact).
+  std::vector<int> FacesWithin(const Eigen::Vector3d& p, double radius) const;
+
+  double max_edge_length() const { return max_edge_; }
+
+ private:
+  const TriangleMesh& mesh_;
+  std::vector<std::vector<int>> faces_of_vertex_;
+  double max_edge_{0};
+  std::unique_ptr<PointGrid> vertex_grid_;
+  Eigen::MatrixX3d face_normals_;  // unit
+  std::vector<double> face_areas_;
+  std::vector<char> face_on_boundary_;  // has an edge with one face
+};
+
+}  // namespace grasp::geometry
