@@ -22,6 +22,25 @@ run() { "$bin" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null; echo $?; }
 [ "$(run "$meshes/ycb_025_mug.obj" --scale 1000)" -eq 0 ] && grep -q "load it with units mm" "$tmp/err" \
   && passed=$((passed + 1)) || fail "size warning"
 
+# --curvature-at: one row per point in order, with a header; the side of the can faces out
+# with k1 ≈ 1/r around it, a point above the lid projects onto the lid.
+printf 'x,y,z\n0.05,0.084,0.05\n\n-0.009,0.084,0.2\n' >"$tmp/points.csv"
+if [ "$(run "$meshes/ycb_005_tomato_soup_can.obj" --curvature-at "$tmp/points.csv")" -eq 0 ] \
+   && [ "$(head -1 "$tmp/out")" = "x,y,z,nx,ny,nz,k1,k2,d1x,d1y,d1z,near_crease" ] && [ "$(wc -l <"$tmp/out")" -eq 3 ] \
+   && awk -F, 'NR == 2 { exit !($4 > 0.95 && $7 > 20 && $7 < 40 && $12 == 0) }' "$tmp/out" \
+   && awk -F, 'NR == 3 { exit !($6 > 0.9) }' "$tmp/out"; then
+  passed=$((passed + 1))
+else
+  fail "curvature-at: $(cat "$tmp/out" "$tmp/err")"
+fi
+printf '0.1,0.2\n' >"$tmp/short.csv"
+printf '0.1,0.2,nan\n' >"$tmp/nan.csv"
+for c in "short.csv|short.csv:1: expected three finite numbers" "nan.csv|nan.csv:1: expected three finite numbers" \
+         "absent.csv|absent.csv: cannot open"; do
+  if [ "$(run "$meshes/ycb_005_tomato_soup_can.obj" --curvature-at "$tmp/${c%%|*}")" -eq 2 ] && grep -q -- "${c#*|}" "$tmp/err" \
+     && [ ! -s "$tmp/out" ]; then passed=$((passed + 1)); else fail "points ${c%%|*}: $(cat "$tmp/err")"; fi
+done
+
 printf 'solid x\n facet normal 0 0 1\n' >"$tmp/broken.stl"
 printf 'v 0 0 0\nv 1 0 0\nl 1 2\n' >"$tmp/lines.obj"
 : >"$tmp/empty.ply"

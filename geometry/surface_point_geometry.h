@@ -1,0 +1,22 @@
+#pragma once
+/// @file
+/// Everything a contact needs to know about the surface at one point: where it is, which
+/// way it faces, how it curves, and whether a crease is within the fingertip's reach.
+
+#include "geometry/curvature.h"
+#include "geometry/surface_query.h"
+
+namespace grasp::geometry {
+
+struct SurfacePointGeometry {
+  SurfacePoint projection;     ///< nearest point of the mesh to the query.
+  SurfaceCurvature curvature;  ///< at that point; its nhat is the outward normal.
+  bool near_crease{false};     ///< a crease lies within the fingertip radius.
+};
+
+/// Projects p onto the surface, and estimates the curvature and the crease flag there.
+/// @param fingertip_radius  m, > 0: the reach of the crease test.
+SurfacePointGeometry DescribeSurfaceAt(const SurfaceQuery& query, const CurvatureEstimator& curvature,
+                                       const Eigen::Vector3d& p, double fingertip_radius);
+
+}  // namespace grasp::geometry
