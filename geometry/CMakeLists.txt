@@ -5,7 +5,8 @@ add_library(grasp_geometry
   vertex_grid.cc
   curvature.cc
   surface_query.cc
-  surface_point_geometry.cc)
+  surface_point_geometry.cc
+  surface_sampling.cc)
 add_library(grasp::geometry ALIAS grasp_geometry)
 target_include_directories(grasp_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grasp_geometry PUBLIC Eigen3::Eigen PRIVATE assimp::assimp)
