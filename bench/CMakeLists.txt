@@ -3,5 +3,5 @@ add_executable(stability_benchmark stability_benchmark.cc)
 target_link_libraries(stability_benchmark PRIVATE grasp::stability grasp_test_support benchmark::benchmark)
 
 add_executable(geometry_benchmark geometry_benchmark.cc)
-target_link_libraries(geometry_benchmark PRIVATE grasp::geometry benchmark::benchmark)
+target_link_libraries(geometry_benchmark PRIVATE grasp::geometry fcl ccd benchmark::benchmark)
 target_compile_definitions(geometry_benchmark PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")

@@ -4,6 +4,9 @@
 
 #include <random>
 
+#include <fcl/fcl.h>
+
+#include "geometry/clearance.h"
 #include "geometry/curvature.h"
 #include "geometry/mesh_loader.h"
 #include "geometry/mesh_validation.h"
@@ -70,6 +73,85 @@ void BM_CurvatureEstimatorBuild(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CurvatureEstimatorBuild)->Unit(benchmark::kMillisecond);
+
+/// Fingertip centres 10 mm out along the fitted normal of random surface points.
+struct Contacts {
+  std::vector<Eigen::Vector3d> points, normals;
+};
+const Contacts& SampleContacts() {
+  static const Contacts contacts = [] {
+    const grasp::geometry::CurvatureEstimator curvature(Mesh());
+    Contacts c;
+    for (const auto& p : SurfacePoints(1024)) {
+      const auto k = curvature.At(p);
+      c.points.push_back(k.p_OS);
+      c.normals.push_back(k.nhat);
+    }
+    return c;
+  }();
+  return contacts;
+}
+constexpr double kTip = 0.01, kDelta = 1e-4;
+
+// Baseline: the naive test, FCL collide of the full fingertip sphere with the mesh near
+// tangency (and wrong there: faceting makes most tangent spheres "collide").
+void BM_NaiveFingertipCollide(benchmark::State& state) {
+  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Vector3d> V;
+  std::vector<fcl::Triangle> T;
+  for (Eigen::Index v = 0; v < Mesh().num_vertices(); ++v) V.push_back(Mesh().V.row(v).transpose());
+  for (Eigen::Index f = 0; f < Mesh().num_faces(); ++f) T.emplace_back(Mesh().F(f, 0), Mesh().F(f, 1), Mesh().F(f, 2));
+  bvh->beginModel();
+  bvh->addSubModel(V, T);
+  bvh->endModel();
+  const fcl::CollisionObjectd object(bvh, fcl::Transform3d::Identity());
+  const auto sphere = std::make_shared<fcl::Sphered>(kTip);
+  const Contacts& c = SampleContacts();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % c.points.size();
+    fcl::Transform3d X = fcl::Transform3d::Identity();
+    X.translation() = c.points[k] + kTip * c.normals[k];
+    const fcl::CollisionObjectd tip(sphere, X);
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    fcl::collide(&tip, &object, request, result);
+    benchmark::DoNotOptimize(result.isCollision());
+  }
+}
+BENCHMARK(BM_NaiveFingertipCollide);
+
+// The fingertip test: one FCL point distance query (ClearanceChecker::FingertipPenetrates).
+void BM_FingertipClearancePerPoint(benchmark::State& state) {
+  const grasp::geometry::ClearanceChecker checker(Mesh());
+  const Contacts& c = SampleContacts();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % c.points.size();
+    benchmark::DoNotOptimize(checker.FingertipPenetrates(c.points[k], c.normals[k], kTip, kDelta));
+  }
+}
+BENCHMARK(BM_FingertipClearancePerPoint);
+
+// The link test: a 5 mm × 80 mm capsule straight out along the normal.
+void BM_LinkClearancePerPoint(benchmark::State& state) {
+  const grasp::geometry::ClearanceChecker checker(Mesh());
+  const Contacts& c = SampleContacts();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % c.points.size();
+    benchmark::DoNotOptimize(checker.LinkHits(c.points[k] + kTip * c.normals[k], c.normals[k], 0.005, 0.08));
+  }
+}
+BENCHMARK(BM_LinkClearancePerPoint);
+
+// Building the BVH, once per mesh.
+void BM_ClearanceCheckerBuild(benchmark::State& state) {
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(grasp::geometry::ClearanceChecker(Mesh()));
+  }
+}
+BENCHMARK(BM_ClearanceCheckerBuild)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -6,8 +6,8 @@ add_library(grasp_geometry
   curvature.cc
   surface_query.cc
   surface_point_geometry.cc
-  surface_sampling.cc)
+  surface_sampling.cc
+  clearance.cc)
 add_library(grasp::geometry ALIAS grasp_geometry)
 target_include_directories(grasp_geometry PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(grasp_geometry PUBLIC Eigen3::Eigen PRIVATE assimp::assimp)
-# FCL and libccd join with the clearance code (issue 3); the planner target carries them.
+target_link_libraries(grasp_geometry PUBLIC Eigen3::Eigen PRIVATE assimp::assimp fcl ccd)

@@ -3,4 +3,4 @@
 # dependencies, so that configuring the project proves they are installed.
 add_library(grasp_planner INTERFACE)
 add_library(grasp::planner ALIAS grasp_planner)
-target_link_libraries(grasp_planner INTERFACE grasp::stability grasp::geometry fcl ccd OpenMP::OpenMP_CXX)
+target_link_libraries(grasp_planner INTERFACE grasp::stability grasp::geometry OpenMP::OpenMP_CXX)

@@ -44,3 +44,4 @@ add_test(NAME grasp_inspect_cli
 grasp_add_geometry_test(curvature_test geometry/curvature_test.cc)
 grasp_add_geometry_test(surface_query_test geometry/surface_query_test.cc)
 grasp_add_geometry_test(surface_sampling_test geometry/surface_sampling_test.cc)
+grasp_add_geometry_test(clearance_test geometry/clearance_test.cc)

@@ -1,0 +1,168 @@
+#include "geometry/clearance.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "geometry/curvature.h"
+#include "geometry/mesh_loader.h"
+#include "geometry/mesh_validation.h"
+#include "geometry/surface_query.h"
+#include "geometry/surface_sampling.h"
+#include "tests/geometry/analytic_meshes.h"
+
+namespace grasp::geometry {
+namespace {
+
+using Eigen::Vector3d;
+
+double BruteDistance(const TriangleMesh& m, const Vector3d& p) {
+  double best = 1e300;
+  for (Eigen::Index f = 0; f < m.num_faces(); ++f) {
+    best = std::min(best, (ClosestPointOnTriangle(p, m.Corner(f, 0), m.Corner(f, 1), m.Corner(f, 2)) - p).norm());
+  }
+  return best;
+}
+
+// Segment–segment distance (Ericson, Real-Time Collision Detection §5.1.9).
+double SegmentSegment(const Vector3d& p1, const Vector3d& q1, const Vector3d& p2, const Vector3d& q2) {
+  const Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s, t;
+  if (a <= 1e-30 && e <= 1e-30) return r.norm();
+  if (a <= 1e-30) {
+    s = 0;
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= 1e-30) {
+      t = 0;
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom != 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) { t = 0; s = std::clamp(-c / a, 0.0, 1.0); }
+      else if (t > 1) { t = 1; s = std::clamp((b - c) / a, 0.0, 1.0); }
+    }
+  }
+  return ((p1 + d1 * s) - (p2 + d2 * t)).norm();
+}
+
+// Segment–triangle distance: zero if the segment pierces it, else the least of the
+// endpoint–triangle and segment–edge distances.
+double SegmentTriangle(const Vector3d& a, const Vector3d& b, const Vector3d& p0, const Vector3d& p1, const Vector3d& p2) {
+  const Vector3d n = (p1 - p0).cross(p2 - p0);
+  const double da = (a - p0).dot(n), db = (b - p0).dot(n);
+  if ((da <= 0 && db >= 0) || (da >= 0 && db <= 0)) {
+    if (da != db) {
+      const Vector3d x = a + (da / (da - db)) * (b - a);
+      if ((p1 - p0).cross(x - p0).dot(n) >= 0 && (p2 - p1).cross(x - p1).dot(n) >= 0 &&
+          (p0 - p2).cross(x - p2).dot(n) >= 0) {
+        return 0.0;
+      }
+    }
+  }
+  double best = std::min((ClosestPointOnTriangle(a, p0, p1, p2) - a).norm(), (ClosestPointOnTriangle(b, p0, p1, p2) - b).norm());
+  best = std::min({best, SegmentSegment(a, b, p0, p1), SegmentSegment(a, b, p1, p2), SegmentSegment(a, b, p2, p0)});
+  return best;
+}
+
+double BruteSegmentDistance(const TriangleMesh& m, const Vector3d& a, const Vector3d& b) {
+  double best = 1e300;
+  for (Eigen::Index f = 0; f < m.num_faces(); ++f) best = std::min(best, SegmentTriangle(a, b, m.Corner(f, 0), m.Corner(f, 1), m.Corner(f, 2)));
+  return best;
+}
+
+std::vector<TriangleMesh> TestMeshes() {
+  std::vector<TriangleMesh> meshes;
+  meshes.push_back(testing::MakeIcosphere(0.04, 3));
+  meshes.push_back(testing::MakeTorus(0.05, 0.02, 60, 30));
+  meshes.push_back(testing::MakeBox(Vector3d(0.05, 0.03, 0.02)));
+  auto mug = LoadMesh(std::string(GRASP_SHARED_MESHES) + "/ycb_025_mug.obj");
+  meshes.push_back(mug.mesh);
+  for (auto& m : meshes) OrientAndValidate(&m);
+  return meshes;
+}
+
+TEST(ClearanceTest, FingertipTestAgreesWithBruteForce) {
+  const double delta = 1e-4;
+  int checked = 0, penetrating = 0;
+  for (const TriangleMesh& mesh : TestMeshes()) {
+    const ClearanceChecker checker(mesh);
+    const CurvatureEstimator curvature(mesh);
+    for (const auto& s : SampleSurfaceUniform(mesh, 150, 11)) {
+      const Vector3d n = curvature.At(s.p_OS).nhat;
+      for (double r : {0.005, 0.015, 0.03}) {
+        const double brute = BruteDistance(mesh, s.p_OS + r * n);
+        EXPECT_NEAR(checker.DistanceToSurface(s.p_OS + r * n), brute, 1e-9);
+        if (std::abs(brute - (r - delta)) < 1e-9) continue;  // on the threshold itself
+        const bool expected = brute < r - delta;
+        EXPECT_EQ(checker.FingertipPenetrates(s.p_OS, n, r, delta), expected);
+        ++checked;
+        penetrating += expected;
+      }
+    }
+  }
+  EXPECT_GT(checked, 1700);
+  EXPECT_GT(penetrating, 50);  // concave regions (torus hole, mug inside and handle) are exercised
+  EXPECT_LT(penetrating, checked - 50);
+}
+
+TEST(ClearanceTest, FingertipMeaning) {
+  // Case: any tip on a convex sphere fits; on the inside of the torus hole (radius 30 mm
+  // around the axis) a 40 mm tip does not, a 5 mm one does.
+  TriangleMesh sphere = testing::MakeIcosphere(0.04, 4);
+  const ClearanceChecker s(sphere);
+  EXPECT_FALSE(s.FingertipPenetrates(Vector3d(0, 0, 0.04), Vector3d::UnitZ(), 0.1, 1e-4));
+  TriangleMesh torus = testing::MakeTorus(0.05, 0.02, 200, 100);
+  const ClearanceChecker t(torus);
+  const Vector3d inner(0.03, 0, 0), inward(-1, 0, 0);  // outward normal of the surface there
+  EXPECT_TRUE(t.FingertipPenetrates(inner, inward, 0.04, 1e-4));
+  EXPECT_FALSE(t.FingertipPenetrates(inner, inward, 0.005, 1e-4));
+}
+
+TEST(ClearanceTest, LinkCapsuleAgreesWithBruteForce) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0, 1);
+  int checked = 0, hits = 0;
+  for (const TriangleMesh& mesh : TestMeshes()) {
+    const ClearanceChecker checker(mesh);
+    const MeshReport report = [&] { TriangleMesh copy = mesh; return OrientAndValidate(&copy); }();
+    const double size = report.bounds.diagonal().norm();
+    for (int i = 0; i < 120; ++i) {
+      const Vector3d c = report.bounds.center() + 0.5 * size * Vector3d(g(rng), g(rng), g(rng));
+      const Vector3d approach = Vector3d(g(rng), g(rng), g(rng)).normalized();
+      const double radius = 0.004 + 0.004 * (i % 3), length = 0.05;
+      const double brute = BruteSegmentDistance(mesh, c, c + length * approach);
+      if (std::abs(brute - radius) < 1e-6) continue;  // on the threshold itself
+      EXPECT_EQ(checker.LinkHits(c, approach, radius, length), brute < radius) << "distance " << brute;
+      ++checked;
+      hits += brute < radius;
+    }
+  }
+  EXPECT_GT(checked, 400);
+  EXPECT_GT(hits, 40);
+}
+
+TEST(ClearanceTest, SupportPlaneMatchesItsHalfSpace) {
+  const SupportPlane table(Vector3d(0, 0, 1), 0.01);  // z ≤ 0.01 is the table
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  for (int i = 0; i < 500; ++i) {
+    const Vector3d a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+    const double r = 0.002 + 0.01 * std::abs(u(rng));
+    if (std::abs(a.z() - r - 0.01) > 1e-9) {
+      EXPECT_EQ(table.SphereHits(a, r), a.z() - r < 0.01);
+    }
+    const double lowest = std::min(a.z(), b.z()) - r;
+    if (std::abs(lowest - 0.01) > 1e-9) {
+      EXPECT_EQ(table.CapsuleHits(a, b, r), lowest < 0.01);
+    }
+  }
+  EXPECT_THROW(SupportPlane(Vector3d(0, 0, 2), 0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace grasp::geometry
