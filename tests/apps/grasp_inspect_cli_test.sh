@@ -41,11 +41,14 @@ for c in "short.csv|short.csv:1: expected three finite numbers" "nan.csv|nan.csv
      && [ ! -s "$tmp/out" ]; then passed=$((passed + 1)); else fail "points ${c%%|*}: $(cat "$tmp/err")"; fi
 done
 
+printf 'v nan 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\n' >"$tmp/nan.obj"
+printf 'v 1e999 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' >"$tmp/overflow.obj"
 printf 'solid x\n facet normal 0 0 1\n' >"$tmp/broken.stl"
 printf 'v 0 0 0\nv 1 0 0\nl 1 2\n' >"$tmp/lines.obj"
 : >"$tmp/empty.ply"
 for c in "nope.obj|no such file" "$tmp|is a directory" "$tmp/broken.stl|broken.stl: " "$tmp/lines.obj|no triangles" \
-         "$tmp/empty.ply|is empty"; do
+         "$tmp/empty.ply|is empty" "$tmp/nan.obj|vertex 0 has a non-finite coordinate" \
+         "$tmp/overflow.obj|vertex 0 has a non-finite coordinate"; do
   target=${c%%|*}
   pattern=${c#*|}
   [ "$target" = nope.obj ] && target=$tmp/nope.obj

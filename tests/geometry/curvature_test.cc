@@ -83,6 +83,7 @@ struct Shape {
 struct Accuracy {
   double k_median, k_p95, angle_median_deg;
   int directions;
+  double normal_median_deg;
 };
 
 Accuracy Measure(Shape shape, int queries, std::uint64_t seed) {
@@ -96,7 +97,7 @@ Accuracy Measure(Shape shape, int queries, std::uint64_t seed) {
   }
   std::discrete_distribution<Eigen::Index> pick(area.begin(), area.end());
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::vector<double> errors, angles;
+  std::vector<double> errors, angles, normal_errors;
   while (static_cast<int>(errors.size()) < 2 * queries) {
     const Eigen::Index f = pick(rng);
     double a = unit(rng), b = unit(rng);
@@ -110,15 +111,21 @@ Accuracy Measure(Shape shape, int queries, std::uint64_t seed) {
     const double floor = 1.0 / diagonal;
     errors.push_back(std::abs(c.kappa1 - e.k1) / std::max(std::abs(e.k1), floor));
     errors.push_back(std::abs(c.kappa2 - e.k2) / std::max(std::abs(e.k2), floor));
+    normal_errors.push_back(std::acos(std::min(1.0, c.nhat.dot(e.normal))) * 180 / M_PI);
     if (std::abs(e.k1 - e.k2) > 0.1 * std::abs(e.k1)) {
       angles.push_back(std::acos(std::min(1.0, std::abs(c.d1.dot(e.d1)))) * 180 / M_PI);
     }
   }
   Accuracy acc{Quantile(errors, 0.5), Quantile(errors, 0.95), angles.empty() ? 0 : Quantile(angles, 0.5),
-               static_cast<int>(angles.size())};
-  std::printf("[ figures  ] %-22s %6ld faces  k median %.3f%%  p95 %.3f%%  direction median %.3f deg (%d)\n",
+               static_cast<int>(angles.size()), Quantile(normal_errors, 0.5)};
+  std::printf("[ figures  ] %-22s %6ld faces  k median %.3f%%  p95 %.3f%%  direction median %.3f deg (%d)  "
+              "normal median %.4f deg\n",
               shape.name, static_cast<long>(shape.mesh.num_faces()), 100 * acc.k_median, 100 * acc.k_p95,
-              acc.angle_median_deg, acc.directions);
+              acc.angle_median_deg, acc.directions, acc.normal_median_deg);
+  EXPECT_LE(acc.normal_median_deg, 0.5);  // the normal a fingertip feels, not a facet's
+  if (acc.directions > 0) {
+    EXPECT_LE(acc.angle_median_deg, 1.0);  // principal direction, where |k1 - k2| > 0.1 |k1|
+  }
   return acc;
 }
 
@@ -160,9 +167,6 @@ TEST(CurvatureTest, CleanMeshesOf40kTrianglesMeetTheTargets) {
     const Accuracy a = Measure(shape, 400, 1);
     EXPECT_LE(a.k_median, 0.005);
     EXPECT_LE(a.k_p95, 0.02);
-    if (a.directions > 0) {
-      EXPECT_LE(a.angle_median_deg, 1.0);
-    }
   }
 }
 
