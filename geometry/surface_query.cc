@@ -9,6 +9,30 @@ namespace grasp::geometry {
 
 using Eigen::Vector3d;
 
+namespace {
+
+long long CellKey(const Eigen::Vector3i& c) {
+  return (static_cast<long long>(c.x()) * 73856093LL) ^ (static_cast<long long>(c.y()) * 19349663LL) ^
+         (static_cast<long long>(c.z()) * 83492791LL);
+}
+
+}  // namespace
+
+template <typename Visit>
+void SurfaceQuery::ForEachFaceNear(const Vector3d& p, double radius, Visit&& visit) const {
+  const Eigen::Vector3i lo = ((p.array() - radius) / face_cell_).floor().cast<int>().matrix().cwiseMax(face_lo_);
+  const Eigen::Vector3i hi = ((p.array() + radius) / face_cell_).floor().cast<int>().matrix().cwiseMin(face_hi_);
+  for (int x = lo.x(); x <= hi.x(); ++x) {
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      for (int z = lo.z(); z <= hi.z(); ++z) {
+        const auto it = face_cells_.find(CellKey(Eigen::Vector3i(x, y, z)));
+        if (it == face_cells_.end()) continue;
+        for (int f : it->second) visit(f);
+      }
+    }
+  }
+}
+
 Vector3d ClosestPointOnTriangle(const Vector3d& p, const Vector3d& a, const Vector3d& b, const Vector3d& c) {
   const Vector3d ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
@@ -63,6 +87,22 @@ SurfaceQuery::SurfaceQuery(const TriangleMesh& mesh) : mesh_(mesh) {
   }
   const double mean_edge = edge_sum / (3.0 * static_cast<double>(std::max<Eigen::Index>(1, mesh.num_faces())));
   vertex_grid_ = std::make_unique<PointGrid>(mesh.V, 2.0 * mean_edge);
+
+  face_cell_ = 2.0 * mean_edge;
+  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) {
+    Eigen::AlignedBox3d box;
+    for (int k = 0; k < 3; ++k) box.extend(mesh.Corner(f, k));
+    const Eigen::Vector3i lo = (box.min() / face_cell_).array().floor().cast<int>();
+    const Eigen::Vector3i hi = (box.max() / face_cell_).array().floor().cast<int>();
+    if (f == 0) { face_lo_ = lo; face_hi_ = hi; }
+    face_lo_ = face_lo_.cwiseMin(lo);
+    face_hi_ = face_hi_.cwiseMax(hi);
+    for (int x = lo.x(); x <= hi.x(); ++x) {
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        for (int z = lo.z(); z <= hi.z(); ++z) face_cells_[CellKey(Eigen::Vector3i(x, y, z))].push_back(static_cast<int>(f));
+      }
+    }
+  }
 }
 
 SurfacePoint SurfaceQuery::Project(const Vector3d& p) const {
@@ -88,11 +128,9 @@ SurfacePoint SurfaceQuery::Project(const Vector3d& p) const {
 }
 
 std::vector<int> SurfaceQuery::FacesWithin(const Vector3d& p, double radius) const {
-  // A face with a point within the radius has all its vertices within radius + longest edge.
+  // A face with a point within the radius has its bounding box within the box p ± radius.
   std::vector<int> faces;
-  vertex_grid_->ForEachWithin(p, radius + max_edge_, [&](int v, double) {
-    for (int f : faces_of_vertex_[v]) faces.push_back(f);
-  });
+  ForEachFaceNear(p, radius, [&](int f) { faces.push_back(f); });
   std::sort(faces.begin(), faces.end());
   faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
   faces.erase(std::remove_if(faces.begin(), faces.end(),

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "geometry/triangle_mesh.h"
@@ -57,10 +58,20 @@ class SurfaceQuery {
   double max_edge_length() const { return max_edge_; }
 
  private:
+  /// Calls visit(face) for every face whose bounding box overlaps the box p ± radius
+  /// (a face may be visited more than once).
+  template <typename Visit>
+  void ForEachFaceNear(const Eigen::Vector3d& p, double radius, Visit&& visit) const;
+
   const TriangleMesh& mesh_;
   std::vector<std::vector<int>> faces_of_vertex_;
   double max_edge_{0};
   std::unique_ptr<PointGrid> vertex_grid_;
+  // Faces filed under every cell (edge face_cell_) that their bounding box overlaps, so
+  // that a query near p touches only faces near p, however long their edges.
+  double face_cell_{0};
+  Eigen::Vector3i face_lo_{Eigen::Vector3i::Zero()}, face_hi_{-Eigen::Vector3i::Ones()};
+  std::unordered_map<long long, std::vector<int>> face_cells_;
   Eigen::MatrixX3d face_normals_;  // unit
   std::vector<double> face_areas_;
   std::vector<char> face_on_boundary_;  // has an edge with one face
