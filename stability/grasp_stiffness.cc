@@ -17,6 +17,19 @@ Vector6d Stack(const Vector3d& top, const Vector3d& bottom) {
 
 Matrix6d Outer(const Vector6d& a, const Vector6d& b) { return a * b.transpose(); }
 
+/// What both models need of one contact, independent of its force: the unit twists
+/// w = [r; c × r] of Eqs. 19, 20 and 23 for each axis of Σ_fi, and the relative radii.
+struct ContactBasis {
+  Vector6d w_x, w_y, w_z;
+  double rho_a;  ///< 1 / (κ_a + κ_f): relative radius along r_z (m).
+  double rho_b;  ///< 1 / (κ_b + κ_f): relative radius along r_y (m).
+};
+
+ContactBasis MakeContactBasis(const SeedContact& s) {
+  return {Stack(s.r_x, s.c.cross(s.r_x)), Stack(s.r_y, s.c.cross(s.r_y)), Stack(s.r_z, s.c.cross(s.r_z)),
+          1.0 / (s.kappa_a + s.kappa_f), 1.0 / (s.kappa_b + s.kappa_f)};
+}
+
 Matrix6d SymOuter(const Vector6d& a, const Vector6d& b) { return a * b.transpose() + b * a.transpose(); }
 
 /// ½ (c rᵀ + r cᵀ) - (cᵀ r) I: the rotation block of H_f^r in Eq. 23, per unit force along r.
@@ -79,13 +92,9 @@ ForceScaledStiffness MakeFrictionlessStiffness(const std::vector<Contact>& conta
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const SeedContact s = ToSeedContact(contacts[i], p_ref);
     const Vector3d& c = s.c;
-    const Vector6d w_x = Stack(s.r_x, c.cross(s.r_x));
-    const Vector6d w_y = Stack(s.r_y, c.cross(s.r_y));
-    const Vector6d w_z = Stack(s.r_z, c.cross(s.r_z));
+    const auto [w_x, w_y, w_z, rho_a, rho_b] = MakeContactBasis(s);
     const Vector6d e_y = Stack(Vector3d::Zero(), s.r_y);
     const Vector6d e_z = Stack(Vector3d::Zero(), s.r_z);
-    const double rho_a = 1.0 / (s.kappa_a + s.kappa_f);  // relative radius along r_z (m)
-    const double rho_b = 1.0 / (s.kappa_b + s.kappa_f);  // relative radius along r_y (m)
     // κ_f/(κ + κ_f) and κ/(κ + κ_f) are the fingertip's and the object's shares of the
     // relative curvature; forming κ' from them cannot overflow for a point-like fingertip.
     const double tip_a = s.kappa_f * rho_a, tip_b = s.kappa_f * rho_b;
@@ -125,11 +134,7 @@ ForceScaledStiffness MakeRollingStiffness(const std::vector<Contact>& contacts,
   for (const Contact& contact : contacts) {
     const SeedContact s = ToSeedContact(contact, p_ref);
     const Vector3d& c = s.c;
-    const Vector6d w_x = Stack(s.r_x, c.cross(s.r_x));
-    const Vector6d w_y = Stack(s.r_y, c.cross(s.r_y));
-    const Vector6d w_z = Stack(s.r_z, c.cross(s.r_z));
-    const double rho_a = 1.0 / (s.kappa_a + s.kappa_f);
-    const double rho_b = 1.0 / (s.kappa_b + s.kappa_f);
+    const auto [w_x, w_y, w_z, rho_a, rho_b] = MakeContactBasis(s);
 
     // Eq. 23: H_kx^r + H_kt^r.
     H.K0 += s.k_x * Outer(w_x, w_x) + s.k_y * Outer(w_y, w_y) + s.k_z * Outer(w_z, w_z);
