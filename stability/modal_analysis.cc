@@ -12,12 +12,6 @@ using Eigen::Vector3d;
 using Matrix5d = Eigen::Matrix<double, 5, 5>;
 using Matrix65d = Eigen::Matrix<double, 6, 5>;
 
-Vector6d LengthScale(double L) {
-  Vector6d d;
-  d << 1.0, 1.0, 1.0, 1.0 / L, 1.0 / L, 1.0 / L;
-  return d;
-}
-
 /// Orthonormal basis of the complement of the (scaled) spin mode, 6×5.
 Matrix65d ComplementBasis(const Vector6d& spin_L) {
   Eigen::HouseholderQR<Eigen::Matrix<double, 6, 1>> qr(spin_L.normalized());
@@ -30,6 +24,12 @@ bool PositiveDefinite(double lambda_min, double lambda_abs_max) {
 }
 
 }  // namespace
+
+Vector6d LengthScale(double L) {
+  Vector6d d;
+  d << 1.0, 1.0, 1.0, 1.0 / L, 1.0 / L, 1.0 / L;
+  return d;
+}
 
 double CalcCharacteristicLength(const std::vector<Contact>& contacts, const Vector3d& p_ref) {
   double sum = 0.0;

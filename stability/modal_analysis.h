@@ -28,6 +28,9 @@ inline constexpr double kCollinearTolerance = 1e-9;
 /// @throws std::invalid_argument if every contact coincides with p_ref (L = 0).
 double CalcCharacteristicLength(const std::vector<Contact>& contacts, const Eigen::Vector3d& p_ref);
 
+/// The diagonal of D = diag(1, 1, 1, 1/L, 1/L, 1/L), which turns H into H_L = D H D (N/m).
+Vector6d LengthScale(double L);
+
 /// The spin about the line through all contacts, when they are collinear (within
 /// kCollinearTolerance × L): a unit rotation about that line, as ε = [(c_0 - p_ref) × a; a]
 /// with a the unit line direction. The spring model has no torsion, so H ε = 0 for both

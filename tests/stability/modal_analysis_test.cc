@@ -85,8 +85,7 @@ TEST(ModalAnalysisTest, CollinearContactsHaveASpinModeThatTheRankingLeavesOut) {
   EXPECT_NEAR(with.ranking_value, without.scaled_eigenvalues[1], 1e-9 * without.scaled_eigenvalues[5]);
   EXPECT_NEAR(CalcRankingValue(H, L, spin).value, with.ranking_value, 1e-9 * without.scaled_eigenvalues[5]);
   // The weakest ranked mode is orthogonal to the spin in the scaled metric.
-  Vector6d d;
-  d << 1, 1, 1, 1 / L, 1 / L, 1 / L;
+  const Vector6d d = LengthScale(L);
   EXPECT_NEAR(with.weakest_mode.cwiseQuotient(d).dot(spin->cwiseQuotient(d)), 0.0, 1e-9);
 }
 
