@@ -2,7 +2,7 @@
 add_library(grasp_geometry
   mesh_loader.cc
   mesh_validation.cc
-  vertex_grid.cc
+  point_grid.cc
   curvature.cc
   surface_query.cc
   surface_point_geometry.cc

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "geometry/triangle_mesh.h"
-#include "geometry/vertex_grid.h"
+#include "geometry/point_grid.h"
 
 namespace grasp::geometry {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "geometry/triangle_mesh.h"
-#include "geometry/vertex_grid.h"
+#include "geometry/point_grid.h"
 
 namespace grasp::geometry {
 
@@ -55,7 +55,6 @@ class SurfaceQuery {
   /// The faces with a point within `radius` of p (exact).
   std::vector<int> FacesWithin(const Eigen::Vector3d& p, double radius) const;
 
-  double max_edge_length() const { return max_edge_; }
 
  private:
   /// Calls visit(face) for every face whose bounding box overlaps the box p ± radius

@@ -1,4 +1,4 @@
-#include "geometry/vertex_grid.h"
+#include "geometry/point_grid.h"
 
 #include <stdexcept>
 
