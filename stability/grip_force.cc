@@ -26,7 +26,8 @@ class ScaleProbe {
   double Value(double s) const { return CalcRankingValue(H_.At(s), L_, spin_).value; }
   /// d λ_min(H_L(s)) / ds = vᵀ (dH/ds) v for the weakest unit mode v (Hellmann–Feynman).
   double Slope(double s) const {
-    const Vector6d v = AnalyzeModes(H_.At(s), L_, spin_).weakest_mode;
+    Vector6d v;
+    CalcRankingValue(H_.At(s), L_, spin_, &v);
     return v.dot(H_.DerivativeAt(s) * v);
   }
 

@@ -97,20 +97,24 @@ ModalAnalysis AnalyzeModes(const Matrix6d& H, double L, const std::optional<Vect
   return m;
 }
 
-RankingValue CalcRankingValue(const Matrix6d& H, double L, const std::optional<Vector6d>& spin_mode) {
+RankingValue CalcRankingValue(const Matrix6d& H, double L, const std::optional<Vector6d>& spin_mode,
+                              Vector6d* weakest_mode) {
   const Vector6d d = LengthScale(L);
   const Matrix6d H_L = d.asDiagonal() * (0.5 * (H + H.transpose())) * d.asDiagonal();
+  const int options = weakest_mode ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly;
   RankingValue r;
   if (spin_mode) {
     const Matrix65d Q = ComplementBasis(spin_mode->cwiseQuotient(d));
-    Eigen::SelfAdjointEigenSolver<Matrix5d> es(Q.transpose() * H_L * Q, Eigen::EigenvaluesOnly);
+    Eigen::SelfAdjointEigenSolver<Matrix5d> es(Q.transpose() * H_L * Q, options);
     // The spin mode's eigenvalue is zero, so the largest |λ| of H_L is among these five.
     r.value = es.eigenvalues()[0];
     r.positive_definite = PositiveDefinite(r.value, es.eigenvalues().cwiseAbs().maxCoeff());
+    if (weakest_mode) *weakest_mode = d.asDiagonal() * (Q * es.eigenvectors().col(0));
   } else {
-    Eigen::SelfAdjointEigenSolver<Matrix6d> es(H_L, Eigen::EigenvaluesOnly);
+    Eigen::SelfAdjointEigenSolver<Matrix6d> es(H_L, options);
     r.value = es.eigenvalues()[0];
     r.positive_definite = PositiveDefinite(r.value, es.eigenvalues().cwiseAbs().maxCoeff());
+    if (weakest_mode) *weakest_mode = d.asDiagonal() * es.eigenvectors().col(0);
   }
   return r;
 }

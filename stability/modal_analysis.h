@@ -65,6 +65,9 @@ struct RankingValue {
   double value{0};  ///< as ModalAnalysis::ranking_value (N/m).
   bool positive_definite{false};  ///< as ModalAnalysis::ranked_modes_positive_definite.
 };
-RankingValue CalcRankingValue(const Matrix6d& H, double L, const std::optional<Vector6d>& spin_mode);
+/// @param weakest_mode  when given, receives the ranked mode of the value, normalised as
+///   ModalAnalysis::weakest_mode (the eigenvectors are then computed too).
+RankingValue CalcRankingValue(const Matrix6d& H, double L, const std::optional<Vector6d>& spin_mode,
+                              Vector6d* weakest_mode = nullptr);
 
 }  // namespace grasp::stability

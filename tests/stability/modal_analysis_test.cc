@@ -44,8 +44,10 @@ TEST(ModalAnalysisTest, RankingValueScalesRotationsByTheCharacteristicLength) {
   EXPECT_NEAR(0.1 * m.weakest_mode.tail<3>().norm(), 1.0, 1e-12);
   EXPECT_NEAR(std::abs(m.weakest_mode[5]), 0.0, 1e-12);
   // The hot path agrees.
-  const RankingValue r = CalcRankingValue(H, 0.1, std::nullopt);
+  Vector6d mode;
+  const RankingValue r = CalcRankingValue(H, 0.1, std::nullopt, &mode);
   EXPECT_NEAR(r.value, m.ranking_value, 1e-12);
+  EXPECT_NEAR(std::abs(mode.dot(m.weakest_mode)), m.weakest_mode.squaredNorm(), 1e-12);
   EXPECT_EQ(r.positive_definite, m.positive_definite);
 }
 
@@ -84,6 +86,9 @@ TEST(ModalAnalysisTest, CollinearContactsHaveASpinModeThatTheRankingLeavesOut) {
   // The ranked value is the smallest of the other five eigenvalues.
   EXPECT_NEAR(with.ranking_value, without.scaled_eigenvalues[1], 1e-9 * without.scaled_eigenvalues[5]);
   EXPECT_NEAR(CalcRankingValue(H, L, spin).value, with.ranking_value, 1e-9 * without.scaled_eigenvalues[5]);
+  Vector6d mode;
+  CalcRankingValue(H, L, spin, &mode);
+  EXPECT_NEAR(std::abs(mode.dot(with.weakest_mode)) / with.weakest_mode.squaredNorm(), 1.0, 1e-9);
   // The weakest ranked mode is orthogonal to the spin in the scaled metric.
   const Vector6d d = LengthScale(L);
   EXPECT_NEAR(with.weakest_mode.cwiseQuotient(d).dot(spin->cwiseQuotient(d)), 0.0, 1e-9);
