@@ -1,5 +1,7 @@
 #include "apps/grasp_json.h"
 
+#include "apps/json_read.h"
+
 #include <cmath>
 #include <iomanip>
 #include <set>
@@ -11,47 +13,7 @@ namespace {
 
 using nlohmann::json;
 using stability::Contact;
-
-[[noreturn]] void Fail(const std::string& source, const std::string& path, const std::string& what) {
-  throw std::invalid_argument(source + ": " + (path.empty() ? "" : path + ": ") + what);
-}
-
-std::string TypeName(const json& j) { return j.type_name(); }
-
-double ReadNumber(const json& j, const std::string& source, const std::string& path) {
-  if (!j.is_number()) Fail(source, path, "expected a number, got " + TypeName(j));
-  const double x = j.get<double>();
-  if (!std::isfinite(x)) Fail(source, path, "is not a finite number");
-  return x;
-}
-
-template <int N>
-Eigen::Matrix<double, N, 1> ReadVector(const json& j, const std::string& source,
-                                       const std::string& path) {
-  if (!j.is_array() || j.size() != N) {
-    Fail(source, path, "expected an array of " + std::to_string(N) + " numbers, got " +
-                           (j.is_array() ? "an array of " + std::to_string(j.size()) : TypeName(j)));
-  }
-  Eigen::Matrix<double, N, 1> v;
-  for (int i = 0; i < N; ++i) v[i] = ReadNumber(j[i], source, path + "[" + std::to_string(i) + "]");
-  return v;
-}
-
-void CheckKeys(const json& object, const std::set<std::string>& allowed, const std::string& source,
-               const std::string& path) {
-  for (const auto& item : object.items()) {
-    if (!allowed.count(item.key())) {
-      Fail(source, path.empty() ? item.key() : path + "." + item.key(), "unknown field");
-    }
-  }
-}
-
-const json& Require(const json& object, const char* key, const std::string& source,
-                    const std::string& path) {
-  const auto it = object.find(key);
-  if (it == object.end()) Fail(source, path, std::string("missing field \"") + key + "\"");
-  return *it;
-}
+using namespace json_read;  // NOLINT: the strict readers
 
 Contact ReadContact(const json& j, const std::string& source, const std::string& path) {
   if (!j.is_object()) Fail(source, path, "expected an object, got " + TypeName(j));

@@ -6,23 +6,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "apps/file_io.h"
 #include "apps/grasp_json.h"
 
-namespace {
-
-std::string ReadFile(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw std::invalid_argument(path + ": is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw std::invalid_argument(path + ": read error");
-  return text.str();
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Stability of a grasp under the 3D spring model (Yamada et al.): frictionless "
@@ -50,7 +36,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    const grasp::io::GraspInput grasp = grasp::io::ParseGraspJson(ReadFile(path), path);
+    const grasp::io::GraspInput grasp = grasp::io::ParseGraspJson(grasp::io::ReadTextFile(path), path);
     grasp::stability::GraspAnalysisOptions options;
     options.characteristic_length = grasp.characteristic_length;
     if (length > 0.0) options.characteristic_length = length;

@@ -1,6 +1,12 @@
-# grasp::planner — hand model, candidate generation, FCL filtering, parallel ranking.
-# The module's sources arrive with issue 4; until then this target only carries the
-# dependencies, so that configuring the project proves they are installed.
-add_library(grasp_planner INTERFACE)
+# grasp::planner — hand model, contact sites, candidate generation, collision filtering,
+# parallel ranking (OpenMP).
+add_library(grasp_planner
+  hand_model.cc
+  contact_sites.cc
+  force_balance.cc
+  surface_refinement.cc
+  contact_sets.cc
+  grasp_planner.cc)
 add_library(grasp::planner ALIAS grasp_planner)
-target_link_libraries(grasp_planner INTERFACE grasp::stability grasp::geometry OpenMP::OpenMP_CXX)
+target_include_directories(grasp_planner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(grasp_planner PUBLIC grasp::stability grasp::geometry PRIVATE OpenMP::OpenMP_CXX)

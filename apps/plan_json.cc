@@ -1,0 +1,213 @@
+#include "apps/plan_json.h"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "apps/grasp_json.h"
+#include "apps/json_read.h"
+
+namespace grasp::io {
+namespace {
+
+using nlohmann::json;
+using namespace json_read;  // NOLINT: the strict readers
+
+json Vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+json Finite(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+}  // namespace
+
+planner::HandModel ParseHandJson(const std::string& text, const std::string& source,
+                                 const planner::HandModel& defaults) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    Fail(source, "", std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object()) Fail(source, "", "expected a JSON object at the top level, got " + TypeName(j));
+  CheckKeys(j, {"fingers", "tip_radius", "tip_curvature", "stiffness", "grip_force", "link_radius", "link_length",
+                "max_span", "min_spacing", "friction", "table", "name", "comment"},
+            source, "");
+  planner::HandModel hand = defaults;
+  auto number = [&](const char* key, double* out) {
+    if (j.contains(key)) *out = ReadNumber(j[key], source, key);
+  };
+  if (j.contains("fingers")) {
+    const double f = ReadNumber(j["fingers"], source, "fingers");
+    if (f != std::floor(f)) Fail(source, "fingers", "expected an integer");
+    hand.fingers = static_cast<int>(std::clamp(f, -1.0, 1000.0));
+  }
+  number("tip_radius", &hand.tip_radius);
+  if (j.contains("tip_curvature")) {
+    if (j["tip_curvature"].is_null()) hand.tip_curvature.reset();
+    else hand.tip_curvature = ReadNumber(j["tip_curvature"], source, "tip_curvature");
+  }
+  if (j.contains("stiffness")) hand.stiffness = ReadVector<3>(j["stiffness"], source, "stiffness");
+  number("grip_force", &hand.grip_force);
+  number("link_radius", &hand.link_radius);
+  number("link_length", &hand.link_length);
+  number("max_span", &hand.max_span);
+  number("min_spacing", &hand.min_spacing);
+  if (j.contains("friction")) {
+    if (j["friction"].is_null()) hand.friction.reset();
+    else hand.friction = ReadNumber(j["friction"], source, "friction");
+  }
+  if (j.contains("table")) {
+    const json& t = j["table"];
+    if (t.is_null()) {
+      hand.table.reset();
+    } else {
+      if (!t.is_object()) Fail(source, "table", "expected an object or null, got " + TypeName(t));
+      CheckKeys(t, {"normal", "offset"}, source, "table");
+      planner::TablePlane plane;
+      plane.nhat = ReadVector<3>(Require(t, "normal", source, "table"), source, "table.normal");
+      plane.offset = ReadNumber(Require(t, "offset", source, "table"), source, "table.offset");
+      hand.table = plane;
+    }
+  }
+  try {
+    planner::ValidateHand(hand);
+  } catch (const std::invalid_argument& e) {
+    Fail(source, "", e.what());
+  }
+  return hand;
+}
+
+json HandToJson(const planner::HandModel& hand) {
+  json j;
+  j["fingers"] = hand.fingers;
+  j["tip_radius"] = hand.tip_radius;
+  j["tip_curvature"] = hand.fingertip_curvature();
+  j["stiffness"] = Vec(hand.stiffness);
+  j["grip_force"] = hand.grip_force;
+  j["link_radius"] = hand.link_radius;
+  j["link_length"] = hand.link_length;
+  j["max_span"] = hand.max_span;
+  j["min_spacing"] = hand.min_spacing;
+  j["friction"] = hand.friction ? json(*hand.friction) : json(nullptr);
+  j["table"] = hand.table ? json{{"normal", Vec(hand.table->nhat)}, {"offset", hand.table->offset}} : json(nullptr);
+  return j;
+}
+
+json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& mesh,
+                const planner::HandModel& hand, const planner::GraspPlanRequest& request) {
+  json j;
+  const geometry::MeshReport& m = result.mesh_report;
+  j["mesh"] = {{"file", mesh.file},
+               {"triangles", m.triangles},
+               {"vertices", m.vertices},
+               {"units_scale", mesh.units_scale},
+               {"watertight", m.watertight},
+               {"centroid", Vec(m.centroid)},
+               {"centroid_is_volumetric", m.centroid_is_volumetric},
+               {"surface_area", m.surface_area},
+               {"volume", m.mass ? json(m.mass->volume) : json(nullptr)}};
+  j["hand"] = HandToJson(hand);
+  j["request"] = {{"max_candidates", request.max_candidates},
+                  {"top_k", request.top_k},
+                  {"seed", request.seed},
+                  {"time_limit", request.time_limit},
+                  {"target_sites", request.target_sites},
+                  {"site_spacing", request.site_spacing},
+                  {"max_normal_tilt_deg", request.max_normal_tilt_deg},
+                  {"penetration_tolerance", request.penetration_tolerance},
+                  {"min_force_share", request.min_force_share}};
+  j["status"] = planner::ToString(result.status);
+  j["message"] = result.message;
+  j["reference_point"] = Vec(result.reference_point);
+  j["characteristic_length"] = result.characteristic_length;
+  json grasps = json::array();
+  for (std::size_t i = 0; i < result.grasps.size(); ++i) {
+    const planner::PlannedGrasp& g = result.grasps[i];
+    json o = AnalysisToJson(g.analysis);
+    o["rank"] = i + 1;
+    o["family"] = planner::ToString(g.family);
+    o["ranking_value"] = Finite(g.ranking_value);
+    o["contacts"] = ContactsToJson(g.contacts);
+    json centres = json::array(), approach = json::array(), normal_forces = json::array();
+    for (std::size_t k = 0; k < g.contacts.size(); ++k) {
+      centres.push_back(Vec(g.fingertip_centers[k]));
+      approach.push_back(Vec(g.approach[k]));
+      normal_forces.push_back(stability::NormalForce(g.contacts[k]));
+    }
+    o["fingertip_centers"] = centres;
+    o["approach_directions"] = approach;
+    o["normal_forces"] = normal_forces;
+    o["normal_tilt_deg"] = g.tilt_deg;
+    o["site_indices"] = g.sites;
+    grasps.push_back(o);
+  }
+  j["grasps"] = grasps;
+  const planner::GraspPlanStats& s = result.stats;
+  json sites_rejected = json::object(), rejected = json::object(), seconds = json::object();
+  for (const auto& [k, v] : s.sites_rejected) sites_rejected[k] = v;
+  for (const auto& [k, v] : s.candidates_rejected) rejected[k] = v;
+  for (const auto& [k, v] : s.seconds) seconds[k] = v;
+  j["stats"] = {{"sites_sampled", s.sites_sampled},   {"sites_usable", s.sites_usable},
+                {"sites_rejected", sites_rejected},   {"proposals", s.proposals},
+                {"candidates_rejected", rejected},    {"candidates_ranked", s.candidates_ranked},
+                {"candidates_stable", s.candidates_stable}, {"budget_reached", s.budget_reached},
+                {"time_limit_reached", s.time_limit_reached}, {"seconds", seconds}};
+  return j;
+}
+
+std::string PlanToCsv(const planner::GraspPlanResult& result) {
+  std::ostringstream out;
+  out << std::setprecision(10);
+  out << "rank,family,ranking_value,verdict,frictional_ranking_value,grip_force,optimal_grip_force,fingers";
+  const int fingers = result.grasps.empty() ? 0 : static_cast<int>(result.grasps.front().contacts.size());
+  for (int k = 0; k < fingers; ++k)
+    out << ",x" << k << ",y" << k << ",z" << k << ",nx" << k << ",ny" << k << ",nz" << k << ",f" << k;
+  out << "\n";
+  for (std::size_t i = 0; i < result.grasps.size(); ++i) {
+    const planner::PlannedGrasp& g = result.grasps[i];
+    const stability::GraspAnalysis& a = g.analysis;
+    auto num = [](double x) { return std::isfinite(x) ? std::to_string(x) : std::string(); };
+    std::ostringstream optimal;
+    if (a.frictionless.grip.optimal_scale) optimal << std::setprecision(10) << *a.frictionless.grip.optimal_scale * a.grip_force;
+    out << i + 1 << "," << planner::ToString(g.family) << "," << num(g.ranking_value) << ",\""
+        << stability::ToString(a.verdict) << "\"," << num(a.frictional.ranking_value) << "," << a.grip_force << ","
+        << optimal.str() << "," << g.contacts.size();
+    for (const stability::Contact& c : g.contacts)
+      out << "," << c.p_OC.x() << "," << c.p_OC.y() << "," << c.p_OC.z() << "," << c.nhat_C.x() << ","
+          << c.nhat_C.y() << "," << c.nhat_C.z() << "," << stability::NormalForce(c);
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string FormatPlanTable(const planner::GraspPlanResult& result, int rows) {
+  std::ostringstream out;
+  const planner::GraspPlanStats& s = result.stats;
+  out << "status: " << planner::ToString(result.status);
+  if (!result.message.empty()) out << " (" << result.message << ")";
+  out << "\nreference point (volume centroid): [" << result.reference_point.transpose()
+      << "] m, characteristic length L = " << result.characteristic_length << " m\n";
+  out << "contact sites: " << s.sites_usable << " usable of " << s.sites_sampled << "; contact sets proposed: "
+      << s.proposals << "; equilibrium candidates ranked: " << s.candidates_ranked << " (" << s.candidates_stable
+      << " frictionless-stable)\n\n";
+  out << std::left << std::setw(5) << "rank" << std::setw(17) << "family" << std::right << std::setw(14)
+      << "lambda_min N/m" << std::setw(14) << "H^r lambda" << std::setw(12) << "best grip N" << "  verdict\n";
+  for (int i = 0; i < rows && i < static_cast<int>(result.grasps.size()); ++i) {
+    const planner::PlannedGrasp& g = result.grasps[i];
+    const stability::GraspAnalysis& a = g.analysis;
+    auto fixed = [](double x) {
+      std::ostringstream o;
+      if (std::isfinite(x)) o << std::fixed << std::setprecision(3) << x;
+      else o << "-inf";
+      return o.str();
+    };
+    std::string grip = "-";
+    if (a.frictionless.grip.optimal_scale) grip = fixed(*a.frictionless.grip.optimal_scale * a.grip_force);
+    out << std::left << std::setw(5) << i + 1 << std::setw(17) << planner::ToString(g.family) << std::right
+        << std::setw(14) << fixed(g.ranking_value) << std::setw(14) << fixed(a.frictional.ranking_value)
+        << std::setw(12) << grip << "  " << stability::ToString(a.verdict);
+    if (a.spin_mode) out << " (two fingers: spin about their line excluded)";
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace grasp::io

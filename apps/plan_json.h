@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// grasp-plan's files: the hand file (docs/grasp-plan.md), and the plan as JSON, CSV and
+/// a readable table. I/O only; the planning is in grasp::planner.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "planner/grasp_planner.h"
+
+namespace grasp::io {
+
+/// Parses a hand file; strict as ParseGraspJson(). Fields absent keep `defaults`.
+/// @throws std::invalid_argument naming the file and field; also for an invalid hand.
+planner::HandModel ParseHandJson(const std::string& text, const std::string& source,
+                                 const planner::HandModel& defaults = {});
+
+nlohmann::json HandToJson(const planner::HandModel& hand);
+
+/// What the plan was run on, for the output's `mesh` object.
+struct PlannedMeshInfo {
+  std::string file;
+  double units_scale{1.0};  ///< metres per file unit.
+};
+
+/// The whole plan (docs/grasp-plan.md): mesh, hand, request, reference point, L, the
+/// grasps best first (each with `contacts`, `reference_point` and `characteristic_length`
+/// in the grasp-file schema, so it can be fed back to grasp-stability, and the
+/// `grasp-stability --json` keys), and stats.
+nlohmann::json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& mesh,
+                          const planner::HandModel& hand, const planner::GraspPlanRequest& request);
+
+/// One row per grasp, with a header line.
+std::string PlanToCsv(const planner::GraspPlanResult& result);
+
+/// The ranked table of the top grasps and a line of stats, for stdout.
+std::string FormatPlanTable(const planner::GraspPlanResult& result, int rows);
+
+}  // namespace grasp::io

@@ -1,0 +1,68 @@
+#include "planner/contact_sites.h"
+
+#include <optional>
+
+#include "geometry/surface_point_geometry.h"
+
+namespace grasp::planner {
+
+const char* ToString(SiteRejection reason) {
+  switch (reason) {
+    case SiteRejection::kUsable: return "usable";
+    case SiteRejection::kNoCurvature: return "no_curvature";
+    case SiteRejection::kNearCrease: return "near_crease";
+    case SiteRejection::kTighterConcavity: return "concavity_tighter_than_fingertip";
+    case SiteRejection::kTipPenetrates: return "fingertip_penetrates";
+    case SiteRejection::kLinkHits: return "link_hits_object";
+    case SiteRejection::kBelowTable: return "below_table";
+  }
+  return "unknown";
+}
+
+namespace {
+
+ContactSite Prepare(const Eigen::Vector3d& point, const SiteTools& tools, const HandModel& hand,
+                    const std::optional<geometry::SupportPlane>& table, double delta) {
+  const geometry::SurfacePointGeometry g =
+      geometry::DescribeSurfaceAt(tools.query, tools.curvature, point, hand.tip_radius);
+  ContactSite site;
+  site.p_OC = g.projection.p_OS;
+  site.nhat_C = g.curvature.nhat;
+  site.d1_C = g.curvature.d1;
+  site.kappa1 = g.curvature.kappa1;
+  site.kappa2 = g.curvature.kappa2;
+  const double r = hand.tip_radius;
+  const double kappa_f = hand.fingertip_curvature();
+  const Eigen::Vector3d c_O = site.p_OC + r * site.nhat_C;  // fingertip centre
+  const Eigen::Vector3d link_end = c_O + hand.link_length * site.nhat_C;
+  if (!g.curvature.valid) {
+    site.rejection = SiteRejection::kNoCurvature;
+  } else if (g.near_crease) {
+    site.rejection = SiteRejection::kNearCrease;
+  } else if (site.kappa2 + kappa_f <= 0 || site.kappa1 + kappa_f <= 0) {
+    site.rejection = SiteRejection::kTighterConcavity;
+  } else if (tools.clearance.FingertipPenetrates(site.p_OC, site.nhat_C, r, delta)) {
+    site.rejection = SiteRejection::kTipPenetrates;
+  } else if (table && (table->SphereHits(c_O, r) || table->CapsuleHits(c_O, link_end, hand.link_radius))) {
+    site.rejection = SiteRejection::kBelowTable;
+  } else if (hand.link_length > 0 &&
+             tools.clearance.LinkHits(c_O, site.nhat_C, hand.link_radius, hand.link_length)) {
+    site.rejection = SiteRejection::kLinkHits;
+  }
+  return site;
+}
+
+}  // namespace
+
+std::vector<ContactSite> PrepareContactSites(const std::vector<Eigen::Vector3d>& points, const SiteTools& tools,
+                                             const HandModel& hand, double penetration_tolerance) {
+  std::optional<geometry::SupportPlane> table;
+  if (hand.table) table.emplace(hand.table->nhat, hand.table->offset);
+  std::vector<ContactSite> sites(points.size());
+  const long n = static_cast<long>(points.size());
+#pragma omp parallel for schedule(dynamic, 16)
+  for (long i = 0; i < n; ++i) sites[i] = Prepare(points[i], tools, hand, table, penetration_tolerance);
+  return sites;
+}
+
+}  // namespace grasp::planner

@@ -1,0 +1,456 @@
+#include "planner/grasp_planner.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "geometry/clearance.h"
+#include "geometry/curvature.h"
+#include "geometry/mesh_loader.h"
+#include "geometry/surface_query.h"
+#include "geometry/surface_sampling.h"
+#include "planner/contact_sets.h"
+#include "planner/contact_sites.h"
+#include "planner/force_balance.h"
+#include "planner/surface_refinement.h"
+#include "stability/grasp_stiffness.h"
+#include "stability/modal_analysis.h"
+
+namespace grasp::planner {
+
+const char* ToString(GraspPlanStatus status) {
+  switch (status) {
+    case GraspPlanStatus::kSuccess: return "success";
+    case GraspPlanStatus::kNoGrasp: return "no_grasp";
+    case GraspPlanStatus::kInvalidMesh: return "invalid_mesh";
+  }
+  return "unknown";
+}
+
+const char* ToString(CandidateFamily family) {
+  switch (family) {
+    case CandidateFamily::kAntipodal: return "antipodal";
+    case CandidateFamily::kConcurrent: return "concurrent";
+    case CandidateFamily::kPairOfPairs: return "pair_of_pairs";
+    case CandidateFamily::kPairAndTriple: return "pair_and_triple";
+    case CandidateFamily::kTwoAgainstOne: return "two_against_one";
+  }
+  return "unknown";
+}
+
+void ValidateRequest(const GraspPlanRequest& r) {
+  auto fail = [](const std::string& field, double value, const std::string& rule) {
+    std::ostringstream out;
+    out << "request." << field << " = " << value << ": " << rule;
+    throw std::invalid_argument(out.str());
+  };
+  if (r.max_candidates <= 0) fail("max_candidates", r.max_candidates, "must be > 0");
+  if (r.top_k <= 0) fail("top_k", r.top_k, "must be > 0");
+  if (r.threads < 0) fail("threads", r.threads, "must be ≥ 0 (0: OpenMP's default)");
+  if (!std::isfinite(r.time_limit) || r.time_limit < 0) fail("time_limit", r.time_limit, "must be ≥ 0 s (0: none)");
+  if (!std::isfinite(r.site_spacing) || r.site_spacing < 0) fail("site_spacing", r.site_spacing, "must be ≥ 0 m");
+  if (r.target_sites < 4 || r.target_sites > 1000000) fail("target_sites", r.target_sites, "must be 4 to 10^6");
+  if (!(r.max_normal_tilt_deg > 0 && r.max_normal_tilt_deg < 45))
+    fail("max_normal_tilt_deg", r.max_normal_tilt_deg, "must be in (0, 45)");
+  if (!std::isfinite(r.penetration_tolerance) || r.penetration_tolerance < 0)
+    fail("penetration_tolerance", r.penetration_tolerance, "must be ≥ 0 m");
+  if (!(r.min_force_share > 0 && r.min_force_share <= 1))
+    fail("min_force_share", r.min_force_share, "must be in (0, 1]");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// Sets OpenMP's thread count for the scope of one plan and restores it afterwards.
+class ThreadScope {
+ public:
+  explicit ThreadScope(int threads) : saved_(omp_get_max_threads()) {
+    if (threads > 0) omp_set_num_threads(threads);
+  }
+  ~ThreadScope() { omp_set_num_threads(saved_); }
+  ThreadScope(const ThreadScope&) = delete;
+  ThreadScope& operator=(const ThreadScope&) = delete;
+
+ private:
+  int saved_;
+};
+
+/// Why a proposed set is not a candidate; kNone when it is.
+enum class CandidateRejection { kNone, kNoEquilibrium, kSpan, kSpacing, kFingersCollide };
+const char* ToString(CandidateRejection r) {
+  switch (r) {
+    case CandidateRejection::kNone: return "none";
+    case CandidateRejection::kNoEquilibrium: return "no_equilibrium_within_tilt";
+    case CandidateRejection::kSpan: return "hand_span_exceeded";
+    case CandidateRejection::kSpacing: return "fingertips_too_close";
+    case CandidateRejection::kFingersCollide: return "fingers_collide";
+  }
+  return "unknown";
+}
+
+/// A balanced, collision-free contact set turned into the stability module's contacts.
+struct Placement {
+  std::vector<stability::Contact> contacts;
+  std::vector<Eigen::Vector3d> centres, approach;
+  std::vector<double> tilt;
+};
+
+struct Context {
+  const std::vector<ContactSite>& sites;
+  const HandModel& hand;
+  Eigen::Vector3d p_ref;
+  double L;
+  double max_tilt;  // rad
+  double max_offset;  // m: how far refinement may slide a contact from its site
+  double min_force_share;
+};
+
+/// Slides a set's contacts on their patches until the normals nearly balance
+/// (RefineOnSurface()), balances the forces exactly (BalanceForces()), turns the normals
+/// onto the forces, and fits the fingers. With `query`, the contacts are first projected
+/// onto the mesh (the patches are the fitted surface, within the mesh's noise of it).
+CandidateRejection Place(const ContactSet& set, const Context& ctx, Placement* out,
+                         const geometry::SurfaceQuery* query = nullptr) {
+  std::vector<SurfacePatch> patches(set.size);
+  for (int i = 0; i < set.size; ++i) {
+    const ContactSite& site = ctx.sites[set.site[i]];
+    patches[i] = SurfacePatch{site.p_OC, site.nhat_C, site.d1_C, site.kappa1, site.kappa2};
+  }
+  std::vector<Eigen::Vector3d> p(set.size), n(set.size);
+  const std::optional<RefinedContacts> refined =
+      RefineOnSurface(patches, ctx.p_ref, ctx.L, ctx.max_offset, ctx.max_tilt);
+  for (int i = 0; i < set.size; ++i) {
+    p[i] = refined ? refined->p_OC[i] : patches[i].p_OC;
+    n[i] = refined ? refined->nhat_C[i] : patches[i].nhat_C;
+    if (query) p[i] = query->Project(p[i]).p_OS;
+  }
+  const std::optional<BalancedForces> balanced =
+      BalanceForces(p, n, ctx.p_ref, ctx.L, ctx.hand.grip_force, ctx.min_force_share);
+  if (!balanced || balanced->max_tilt > ctx.max_tilt) return CandidateRejection::kNoEquilibrium;
+  out->contacts.resize(set.size);
+  out->centres.resize(set.size);
+  out->approach.resize(set.size);
+  out->tilt = balanced->tilt;
+  const double kappa_f = ctx.hand.fingertip_curvature();
+  for (int i = 0; i < set.size; ++i) {
+    const ContactSite& site = ctx.sites[set.site[i]];
+    stability::Contact& c = out->contacts[i];
+    c.p_OC = p[i];
+    c.f_C = balanced->f_C[i];
+    c.nhat_C = -c.f_C.normalized();  // the normal the balanced force presses along
+    c.d1_C = (site.d1_C - site.d1_C.dot(c.nhat_C) * c.nhat_C).normalized();
+    c.kappa1 = site.kappa1;
+    c.kappa2 = site.kappa2;
+    c.kappa_f = kappa_f;
+    c.k_C = ctx.hand.stiffness;
+    out->centres[i] = c.p_OC + ctx.hand.tip_radius * c.nhat_C;
+    out->approach[i] = c.nhat_C;
+  }
+  switch (CheckFingers(out->centres, out->approach, ctx.hand)) {
+    case FingerConflict::kFits: return CandidateRejection::kNone;
+    case FingerConflict::kSpanExceeded: return CandidateRejection::kSpan;
+    case FingerConflict::kTooClose: return CandidateRejection::kSpacing;
+    case FingerConflict::kFingersCollide: return CandidateRejection::kFingersCollide;
+  }
+  return CandidateRejection::kNone;
+}
+
+struct Ranked {
+  double value{-std::numeric_limits<double>::infinity()};
+  bool stable{false};
+};
+
+/// The ranking key: λ_min(H^s_L) on the ranked modes, -∞ when Eq. 21 fails somewhere.
+Ranked Rank(const std::vector<stability::Contact>& contacts, const Context& ctx) {
+  const stability::ForceScaledStiffness Hs = stability::MakeFrictionlessStiffness(contacts, ctx.p_ref);
+  Ranked r;
+  if (!Hs.SlipConditionHolds(1.0)) return r;
+  const std::optional<stability::Vector6d> spin = stability::FindSpinMode(contacts, ctx.p_ref, ctx.L);
+  const stability::RankingValue v = stability::CalcRankingValue(Hs.At(1.0), ctx.L, spin);
+  r.value = v.value;
+  r.stable = v.positive_definite;
+  return r;
+}
+
+/// Outcome of one proposed set.
+struct Evaluated {
+  CandidateRejection rejection{CandidateRejection::kNone};
+  Ranked rank;
+};
+
+/// Evaluates proposals in fixed-size blocks, in parallel, until `budget` candidates are
+/// accepted (taken in proposal order, so the result is independent of the thread count)
+/// or the deadline passes. Appends the accepted sets and their ranks.
+void EvaluateProposals(const std::vector<ContactSet>& proposals, const Context& ctx, long budget,
+                       const std::optional<Clock::time_point>& deadline, bool rank,
+                       std::vector<ContactSet>* accepted, std::vector<Ranked>* ranks,
+                       std::map<std::string, long>* rejected, GraspPlanStats* stats) {
+  constexpr long kBlock = 2048;
+  const long total = static_cast<long>(proposals.size());
+  std::vector<Evaluated> block;
+  for (long begin = 0; begin < total; begin += kBlock) {
+    if (static_cast<long>(accepted->size()) >= budget) {
+      stats->budget_reached = true;
+      return;
+    }
+    if (deadline && Clock::now() > *deadline) {
+      stats->time_limit_reached = true;
+      return;
+    }
+    const long end = std::min(total, begin + kBlock);
+    block.assign(end - begin, Evaluated{});
+#pragma omp parallel for schedule(dynamic, 64)
+    for (long i = begin; i < end; ++i) {
+      Placement placement;
+      Evaluated& e = block[i - begin];
+      e.rejection = Place(proposals[i], ctx, &placement);
+      if (e.rejection == CandidateRejection::kNone && rank) e.rank = Rank(placement.contacts, ctx);
+    }
+    stats->proposals += end - begin;
+    for (long i = begin; i < end; ++i) {
+      const Evaluated& e = block[i - begin];
+      if (e.rejection != CandidateRejection::kNone) {
+        ++(*rejected)[ToString(e.rejection)];
+        continue;
+      }
+      if (static_cast<long>(accepted->size()) >= budget) {
+        stats->budget_reached = true;
+        break;
+      }
+      accepted->push_back(proposals[i]);
+      ranks->push_back(e.rank);
+    }
+  }
+}
+
+/// Re-checks a final placement with its turned normals: the tips and links as placed.
+std::optional<std::string> FinalClearance(const Placement& placement, const geometry::ClearanceChecker& clearance,
+                                          const HandModel& hand, double delta) {
+  std::optional<geometry::SupportPlane> table;
+  if (hand.table) table.emplace(hand.table->nhat, hand.table->offset);
+  for (std::size_t i = 0; i < placement.contacts.size(); ++i) {
+    const stability::Contact& c = placement.contacts[i];
+    if (clearance.FingertipPenetrates(c.p_OC, c.nhat_C, hand.tip_radius, delta))
+      return std::string("final_fingertip_penetrates");
+    if (hand.link_length > 0 &&
+        clearance.LinkHits(placement.centres[i], placement.approach[i], hand.link_radius, hand.link_length))
+      return std::string("final_link_hits_object");
+    const Eigen::Vector3d end = placement.centres[i] + hand.link_length * placement.approach[i];
+    if (table && (table->SphereHits(placement.centres[i], hand.tip_radius) ||
+                  table->CapsuleHits(placement.centres[i], end, hand.link_radius)))
+      return std::string("final_below_table");
+  }
+  return std::nullopt;
+}
+
+/// How far from balancing a set's normals may be to be proposed: three times the tilt the
+/// force balance allows, since refinement on the surface closes most of the gap (measured
+/// on YCB meshes: looser adds proposals that refinement rejects, not grasps).
+double ProposalTilt(double max_tilt) { return 3 * max_tilt; }
+
+/// The voxel edge of the normal-line grid (m): lines sharing a voxel meet within about
+/// it, which tilts their balance by about voxel / L; 4 max_tilt L leaves that to
+/// refinement, and half a site spacing keeps neighbouring sites' lines apart.
+double VoxelSize(double spacing, double max_tilt, double L) { return std::max(0.5 * spacing, 4 * max_tilt * L); }
+
+}  // namespace
+
+GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel& hand,
+                           const GraspPlanRequest& request) {
+  ValidateHand(hand);
+  ValidateRequest(request);
+  const ThreadScope threads(request.threads);
+  const Clock::time_point t_start = Clock::now();
+  std::optional<Clock::time_point> deadline;
+  if (request.time_limit > 0)
+    deadline = t_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit));
+  GraspPlanResult result;
+  GraspPlanStats& stats = result.stats;
+
+  auto stage = [&](const char* name) {
+    if (request.on_stage) request.on_stage(name);
+  };
+  // Stage 1: the object's tools, built once.
+  stage("prepare");
+  Clock::time_point t0 = Clock::now();
+  geometry::TriangleMesh mesh = input;
+  result.mesh_report = geometry::OrientAndValidate(&mesh);
+  if (mesh.num_faces() == 0 || !(result.mesh_report.surface_area > 0)) {
+    result.status = GraspPlanStatus::kInvalidMesh;
+    result.message = "the mesh has no faces with area";
+    return result;
+  }
+  result.reference_point = result.mesh_report.centroid;
+  const geometry::SurfaceQuery query(mesh);
+  const geometry::CurvatureEstimator curvature(mesh);
+  const geometry::ClearanceChecker clearance(mesh);
+  stats.seconds.emplace_back("prepare", SecondsSince(t0));
+
+  // Stage 2: contact sites; everything that depends on one point is decided here.
+  stage("sites");
+  t0 = Clock::now();
+  const double max_tilt = request.max_normal_tilt_deg * M_PI / 180.0;
+  const double spacing = request.site_spacing > 0
+                             ? request.site_spacing
+                             : std::max(0.5 * hand.tip_radius,
+                                        std::sqrt(result.mesh_report.surface_area / request.target_sites));
+  std::vector<Eigen::Vector3d> points;
+  for (const geometry::SurfaceSample& s : geometry::SampleSurfacePoissonDisk(mesh, spacing, request.seed))
+    points.push_back(s.p_OS);
+  // A tip turned by up to max_tilt about its contact sinks up to r (1 - cos max_tilt)
+  // into a plane: the per-site test leaves room for that, the final test checks as placed.
+  const double site_delta =
+      std::max(0.0, request.penetration_tolerance - hand.tip_radius * (1 - std::cos(max_tilt)));
+  const std::vector<ContactSite> sites =
+      PrepareContactSites(points, SiteTools{query, curvature, clearance}, hand, site_delta);
+  stats.sites_sampled = static_cast<int>(sites.size());
+  {
+    std::array<int, kSiteRejectionCount> count{};
+    for (const ContactSite& s : sites) ++count[static_cast<int>(s.rejection)];
+    stats.sites_usable = count[0];
+    for (int k = 1; k < kSiteRejectionCount; ++k)
+      stats.sites_rejected.emplace_back(ToString(static_cast<SiteRejection>(k)), count[k]);
+  }
+  stats.seconds.emplace_back("sites", SecondsSince(t0));
+  if (stats.sites_usable < hand.fingers) {
+    result.status = GraspPlanStatus::kNoGrasp;
+    std::ostringstream msg;
+    msg << "only " << stats.sites_usable << " of " << stats.sites_sampled
+        << " contact sites can hold a fingertip of radius " << hand.tip_radius << " m; " << hand.fingers
+        << " are needed";
+    result.message = msg.str();
+    stats.seconds.emplace_back("total", SecondsSince(t_start));
+    return result;
+  }
+  {
+    std::vector<stability::Contact> usable;
+    for (const ContactSite& s : sites)
+      if (s.usable()) usable.emplace_back().p_OC = s.p_OC;
+    result.characteristic_length = stability::CalcCharacteristicLength(usable, result.reference_point);
+  }
+
+  // Stage 3: propose and balance contact sets.
+  stage("generate");
+  t0 = Clock::now();
+  const Context ctx{sites, hand, result.reference_point, result.characteristic_length, max_tilt,
+                    0.75 * spacing, request.min_force_share};
+  const NormalLineGrid lines(sites, VoxelSize(spacing, max_tilt, result.characteristic_length));
+  ProposalOptions options;
+  options.fingers = hand.fingers;
+  options.proposal_tilt = ProposalTilt(max_tilt);
+  options.seed = request.seed;
+  options.max_proposals = std::max<long>(4L * request.max_candidates, 20000);
+  std::map<std::string, long> rejected;
+  std::vector<ContactSet> accepted;
+  std::vector<Ranked> ranks;
+  const long budget = request.max_candidates;
+  // Balanced sub-sets that sums are built from (not ranked themselves).
+  auto balanced_subsets = [&](int size) {
+    ProposalOptions sub = options;
+    sub.fingers = size;
+    sub.max_proposals = std::max<long>(request.max_candidates, 20000);
+    std::vector<ContactSet> found;
+    std::vector<Ranked> unused;
+    std::map<std::string, long> sub_rejected;
+    GraspPlanStats sub_stats;
+    EvaluateProposals(ProposeConcurrentSets(sites, lines, hand, sub), ctx, sub.max_proposals, deadline, false,
+                      &found, &unused, &sub_rejected, &sub_stats);
+    return found;
+  };
+  // Interleaves proposal lists, so that a budget smaller than all takes from each.
+  auto interleave = [](const std::vector<std::vector<ContactSet>>& lists) {
+    std::vector<ContactSet> mixed;
+    std::size_t longest = 0;
+    for (const auto& l : lists) longest = std::max(longest, l.size());
+    for (std::size_t i = 0; i < longest; ++i)
+      for (const auto& l : lists)
+        if (i < l.size()) mixed.push_back(l[i]);
+    return mixed;
+  };
+  std::vector<std::vector<ContactSet>> families{ProposeConcurrentSets(sites, lines, hand, options)};
+  if (hand.fingers >= 3) {
+    const std::vector<ContactSet> pairs = balanced_subsets(2);
+    if (hand.fingers == 3) families.push_back(MergeParallelPairs(sites, pairs, hand, spacing, options));
+    if (hand.fingers == 4) families.push_back(CombineSets(sites, pairs, pairs, hand, options));
+    if (hand.fingers == 5) families.push_back(CombineSets(sites, pairs, balanced_subsets(3), hand, options));
+  }
+  const std::vector<ContactSet> proposals = interleave(families);
+  stats.seconds.emplace_back("generate", SecondsSince(t0));
+
+  // Stage 4: balance, fit and rank, in parallel.
+  stage("rank");
+  t0 = Clock::now();
+  EvaluateProposals(proposals, ctx, budget, deadline, true, &accepted, &ranks, &rejected, &stats);
+  stats.candidates_ranked = static_cast<long>(accepted.size());
+  std::vector<long> order(accepted.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<long>(i);
+  // Best first; ties by the contact sites' indices, so the order is total and fixed.
+  std::sort(order.begin(), order.end(), [&](long a, long b) {
+    if (ranks[a].value != ranks[b].value) return ranks[a].value > ranks[b].value;
+    return accepted[a] < accepted[b];
+  });
+  for (const Ranked& r : ranks) stats.candidates_stable += r.stable ? 1 : 0;
+  stats.seconds.emplace_back("rank", SecondsSince(t0));
+
+  // Stage 5: the full analysis of the best, re-checked as placed.
+  stage("analyse");
+  t0 = Clock::now();
+  stability::GraspAnalysisOptions analysis_options;
+  analysis_options.characteristic_length = result.characteristic_length;
+  for (long index : order) {
+    if (static_cast<int>(result.grasps.size()) >= request.top_k) break;
+    Placement placement;
+    if (Place(accepted[index], ctx, &placement, &query) != CandidateRejection::kNone) {
+      ++rejected["final_no_equilibrium_on_mesh"];
+      continue;
+    }
+    if (const std::optional<std::string> reason = FinalClearance(placement, clearance, hand, request.penetration_tolerance)) {
+      ++rejected[*reason];
+      continue;
+    }
+    PlannedGrasp g;
+    g.contacts = placement.contacts;
+    g.sites.assign(accepted[index].site.begin(), accepted[index].site.begin() + accepted[index].size);
+    g.fingertip_centers = placement.centres;
+    g.approach = placement.approach;
+    for (double t : placement.tilt) g.tilt_deg.push_back(t * 180.0 / M_PI);
+    g.family = accepted[index].family;
+    g.analysis = stability::AnalyzeGrasp(g.contacts, result.reference_point, analysis_options);
+    g.ranking_value = g.analysis.frictionless.ranking_value;
+    result.grasps.push_back(std::move(g));
+  }
+  for (const auto& [reason, count] : rejected) stats.candidates_rejected.emplace_back(reason, count);
+  stats.seconds.emplace_back("analyse", SecondsSince(t0));
+  stats.seconds.emplace_back("total", SecondsSince(t_start));
+
+  if (result.grasps.empty()) {
+    result.status = GraspPlanStatus::kNoGrasp;
+    std::ostringstream msg;
+    msg << "no equilibrium grasp found";
+    if (stats.time_limit_reached) msg << " in the time limit (" << request.time_limit << " s)";
+    msg << ": " << stats.sites_usable << " usable contact sites, " << stats.proposals << " contact sets proposed";
+    for (const auto& [reason, count] : rejected) msg << ", " << count << " " << reason;
+    result.message = msg.str();
+  } else {
+    result.status = GraspPlanStatus::kSuccess;
+    if (stats.time_limit_reached) result.message = "time limit reached: ranked the candidates found so far";
+  }
+  return result;
+}
+
+GraspPlanResult PlanGrasps(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const HandModel& hand,
+                           const GraspPlanRequest& request) {
+  return PlanGrasps(geometry::MakeMesh(V, F).mesh, hand, request);
+}
+
+}  // namespace grasp::planner

@@ -1,0 +1,128 @@
+#pragma once
+/// @file
+/// The planner: from an object mesh and a hand to ranked, collision-free grasps in
+/// static equilibrium, ranked by the stability of the seed's spring model.
+///
+/// Pipeline (docs/planner.md): orient and validate the mesh; sample contact sites
+/// (Poisson disk); per site, once: curvature, crease, fingertip and link clearance;
+/// propose contact sets whose normal lines nearly meet (a voxel grid of the lines) or
+/// that combine antipodal pairs; balance their forces exactly (BalanceForces()); reject
+/// sets that break the hand's limits or whose fingers collide; rank by the frictionless
+/// stiffness λ_min(H^s_L) about the volume centroid, in parallel; analyse the best fully.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "geometry/mesh_validation.h"
+#include "geometry/triangle_mesh.h"
+#include "planner/hand_model.h"
+#include "stability/grasp_analysis.h"
+
+namespace grasp::planner {
+
+struct GraspPlanRequest {
+  /// Equilibrium candidates to rank (the budget), > 0.
+  int max_candidates{20000};
+  /// Grasps to analyse fully and return, best first, > 0.
+  int top_k{10};
+  std::uint64_t seed{1};
+  /// OpenMP threads; 0 uses OpenMP's default. The output does not depend on it.
+  int threads{0};
+  /// Wall-clock limit (s); 0 for none. Sampling stops at it, and the candidates found so
+  /// far are ranked.
+  double time_limit{0};
+  /// Spacing of the contact sites (m); 0 chooses sqrt(area / target_sites), at least half
+  /// the fingertip radius.
+  double site_spacing{0};
+  int target_sites{1500};
+  /// How far a frictionless contact's normal may be turned from the fitted surface normal
+  /// to make the equilibrium exact (deg), > 0. Faceted meshes have normals no better.
+  double max_normal_tilt_deg{2.5};
+  /// How deep a fingertip may cut into faces near its own contact (m), ≥ 0.
+  double penetration_tolerance{2e-4};
+  /// Each finger presses with at least this fraction of the grip force, in (0, 1].
+  double min_force_share{0.1};
+  /// Called from the calling thread as each stage starts ("prepare", "sites", "generate",
+  /// "rank", "analyse"), e.g. to show progress; may be empty.
+  std::function<void(const std::string& stage)> on_stage;
+};
+
+/// @throws std::invalid_argument naming the field ("request.top_k = 0: ...").
+void ValidateRequest(const GraspPlanRequest& request);
+
+enum class GraspPlanStatus {
+  kSuccess,          ///< at least one grasp.
+  kNoGrasp,          ///< none found; `message` says which stage ran dry.
+  kInvalidMesh,      ///< the mesh cannot be planned on (no area, degenerate).
+};
+const char* ToString(GraspPlanStatus status);
+
+/// How a candidate's contact set was found.
+enum class CandidateFamily {
+  kAntipodal,    ///< two contacts on one normal line.
+  kConcurrent,   ///< normal lines through one point (within a voxel).
+  kPairOfPairs,  ///< two antipodal pairs.
+  kPairAndTriple,///< an antipodal pair and a concurrent triple.
+  kTwoAgainstOne,///< two fingers on parallel normals against one between them.
+};
+const char* ToString(CandidateFamily family);
+
+/// One returned grasp.
+struct PlannedGrasp {
+  /// The contacts as the stability module takes them: positions on the mesh, unit
+  /// normals (turned by tilt_deg from the fitted ones so the forces balance exactly),
+  /// principal directions and curvatures, the hand's κ_f and springs, normal forces.
+  std::vector<stability::Contact> contacts;
+  std::vector<int> sites;                         ///< indices of the contact sites used.
+  std::vector<Eigen::Vector3d> fingertip_centers;  ///< p_OC + r nhat_C (m, in O).
+  std::vector<Eigen::Vector3d> approach;           ///< unit link direction (= nhat_C).
+  std::vector<double> tilt_deg;  ///< normal turned from the fitted normal (deg).
+  CandidateFamily family{CandidateFamily::kConcurrent};
+  double ranking_value{0};  ///< λ_min(H^s_L) on the ranked modes (N/m); the sort key.
+  stability::GraspAnalysis analysis;  ///< the full analysis about the reference point.
+};
+
+/// Counts and times of one run.
+struct GraspPlanStats {
+  int sites_sampled{0};
+  int sites_usable{0};
+  std::vector<std::pair<std::string, int>> sites_rejected;  ///< by reason (ToString(SiteRejection)).
+  long proposals{0};               ///< contact sets proposed.
+  std::vector<std::pair<std::string, long>> candidates_rejected;  ///< by reason.
+  long candidates_ranked{0};       ///< balanced, collision-free: ranked.
+  long candidates_stable{0};       ///< of those, H^s ≻ 0 on the ranked modes and Eq. 21 holds.
+  bool time_limit_reached{false};
+  bool budget_reached{false};
+  /// Seconds per stage: prepare (orient, BVH, curvature tools), sites, generate, rank,
+  /// analyse, total.
+  std::vector<std::pair<std::string, double>> seconds;
+};
+
+struct GraspPlanResult {
+  GraspPlanStatus status{GraspPlanStatus::kNoGrasp};
+  std::string message;  ///< why, when not kSuccess; notes otherwise.
+  std::vector<PlannedGrasp> grasps;  ///< best first.
+  geometry::MeshReport mesh_report;  ///< of the oriented mesh.
+  Eigen::Vector3d reference_point{Eigen::Vector3d::Zero()};  ///< the volume centroid (m, in O).
+  double characteristic_length{0};  ///< L (m), one for all grasps.
+  GraspPlanStats stats;
+  bool is_success() const { return status == GraspPlanStatus::kSuccess; }
+};
+
+/// Plans grasps of `hand` on an object mesh (metres, in O) held in memory, e.g. from
+/// geometry::LoadMesh() or geometry::MakeMesh(). The mesh is copied and oriented.
+/// @throws std::invalid_argument for an invalid hand or request (ValidateHand(),
+///   ValidateRequest()). Expected outcomes (no grasp) are in the result's status.
+GraspPlanResult PlanGrasps(const geometry::TriangleMesh& mesh, const HandModel& hand,
+                           const GraspPlanRequest& request = {});
+
+/// As above, from vertex (#V×3, m) and face (#F×3, zero-based) arrays.
+/// @throws std::invalid_argument as geometry::MakeMesh() for bad arrays.
+GraspPlanResult PlanGrasps(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const HandModel& hand,
+                           const GraspPlanRequest& request = {});
+
+}  // namespace grasp::planner

@@ -1,0 +1,73 @@
+#include "planner/surface_refinement.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+namespace grasp::planner {
+
+Eigen::Vector3d SurfacePatch::PointAt(const Eigen::Vector2d& u) const {
+  const double h = -0.5 * (kappa1 * u[0] * u[0] + kappa2 * u[1] * u[1]);
+  return p_OC + u[0] * d1_C + u[1] * d2() + h * nhat_C;
+}
+
+Eigen::Vector3d SurfacePatch::NormalAt(const Eigen::Vector2d& u) const {
+  return (nhat_C + kappa1 * u[0] * d1_C + kappa2 * u[1] * d2()).normalized();
+}
+
+std::optional<RefinedContacts> RefineOnSurface(const std::vector<SurfacePatch>& patches,
+                                               const Eigen::Vector3d& p_ref, double L, double max_offset, double accept_residual, int iterations) {
+  const int n = static_cast<int>(patches.size());
+  const int vars = 3 * n;  // (u1, u2) / max_offset and φ / g per contact
+  RefinedContacts out;
+  out.offset.assign(n, Eigen::Vector2d::Zero());
+  out.p_OC.resize(n);
+  out.nhat_C.resize(n);
+  Eigen::VectorXd psi = Eigen::VectorXd::Ones(n);  // φ / g
+  Eigen::MatrixXd J(7, vars);
+  Eigen::Matrix<double, 7, 1> r;
+  for (int it = 0;; ++it) {
+    // The wrenches at the current offsets, and the residual with the normalisation row.
+    r.setZero();
+    J.setZero();
+    for (int i = 0; i < n; ++i) {
+      const SurfacePatch& s = patches[i];
+      out.p_OC[i] = s.PointAt(out.offset[i]);
+      out.nhat_C[i] = s.NormalAt(out.offset[i]);
+      const Eigen::Vector3d c = (out.p_OC[i] - p_ref) / L;
+      const Eigen::Vector3d& nh = out.nhat_C[i];
+      r.head<3>() += psi[i] * nh;
+      r.segment<3>(3) += psi[i] * c.cross(nh);
+      r[6] += psi[i];
+      J.block<3, 1>(0, 3 * i + 2) = nh;
+      J.block<3, 1>(3, 3 * i + 2) = c.cross(nh);
+      J(6, 3 * i + 2) = 1;
+      // d/du_k of [n; c × n] = [κ_k d_k; (d_k / L) × n + c × κ_k d_k], scaled by max_offset.
+      const Eigen::Vector3d d[2] = {s.d1_C, s.d2()};
+      const double kappa[2] = {s.kappa1, s.kappa2};
+      for (int k = 0; k < 2; ++k) {
+        const Eigen::Vector3d dn = kappa[k] * d[k];
+        J.block<3, 1>(0, 3 * i + k) = psi[i] * max_offset * dn;
+        J.block<3, 1>(3, 3 * i + k) = psi[i] * max_offset * ((d[k] / L).cross(nh) + c.cross(dn));
+      }
+    }
+    r[6] -= n;
+    out.residual = r.head<6>().norm() / n;
+    if (out.residual < 1e-9 || it == iterations) break;
+    // The smallest step that zeroes the linearised residual: Δ = -Jᵀ (J Jᵀ + μ I)⁻¹ r;
+    // μ keeps collinear contacts (which cannot balance a moment about their line) finite.
+    Eigen::Matrix<double, 7, 7> JJt = J * J.transpose();
+    JJt.diagonal().array() += 1e-10 * JJt.trace() + 1e-300;
+    const Eigen::VectorXd step = -J.transpose() * JJt.ldlt().solve(r);
+    if (!step.allFinite()) return std::nullopt;
+    for (int i = 0; i < n; ++i) {
+      out.offset[i] += max_offset * step.segment<2>(3 * i);
+      psi[i] += step[3 * i + 2];
+      if (out.offset[i].norm() > max_offset || psi[i] <= 0) return std::nullopt;
+    }
+  }
+  out.force_share.assign(psi.data(), psi.data() + n);
+  if (!(out.residual <= accept_residual)) return std::nullopt;
+  return out;
+}
+
+}  // namespace grasp::planner
