@@ -8,12 +8,14 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "geometry/clearance.h"
 #include "geometry/curvature.h"
 #include "geometry/mesh_loader.h"
+#include "geometry/mesh_subdivision.h"
 #include "geometry/surface_query.h"
 #include "geometry/surface_sampling.h"
 #include "planner/contact_sets.h"
@@ -283,7 +285,9 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
   // Stage 1: the object's tools, built once.
   stage("prepare");
   Clock::time_point t0 = Clock::now();
-  geometry::TriangleMesh mesh = input;
+  // A coarse mesh (a CAD box of 12 triangles) is split flat until its edges are about a
+  // quarter of the fingertip radius, so the curvature fits and the sites have vertices near them.
+  geometry::TriangleMesh mesh = geometry::RefineCoarseMesh(input, 0.25 * hand.tip_radius);
   result.mesh_report = geometry::OrientAndValidate(&mesh);
   if (mesh.num_faces() == 0 || !(result.mesh_report.surface_area > 0)) {
     result.status = GraspPlanStatus::kInvalidMesh;
@@ -367,14 +371,16 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
                       &found, &unused, &sub_rejected, &sub_stats);
     return found;
   };
-  // Interleaves proposal lists, so that a budget smaller than all takes from each.
+  // Interleaves proposal lists, so that a budget smaller than all takes from each, and
+  // keeps the first of any contact set that two families propose.
   auto interleave = [](const std::vector<std::vector<ContactSet>>& lists) {
     std::vector<ContactSet> mixed;
+    std::set<std::array<int, 5>> seen;
     std::size_t longest = 0;
     for (const auto& l : lists) longest = std::max(longest, l.size());
     for (std::size_t i = 0; i < longest; ++i)
       for (const auto& l : lists)
-        if (i < l.size()) mixed.push_back(l[i]);
+        if (i < l.size() && seen.insert(l[i].site).second) mixed.push_back(l[i]);
     return mixed;
   };
   std::vector<std::vector<ContactSet>> families{ProposeConcurrentSets(sites, lines, hand, options)};
@@ -429,6 +435,12 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
     g.ranking_value = g.analysis.frictionless.ranking_value;
     result.grasps.push_back(std::move(g));
   }
+  // Projection onto the mesh moves the contacts by the fit's distance from it (well under
+  // a millimetre), so the final values may differ slightly from the ranked ones: re-sort.
+  std::stable_sort(result.grasps.begin(), result.grasps.end(), [](const PlannedGrasp& a, const PlannedGrasp& b) {
+    if (a.ranking_value != b.ranking_value) return a.ranking_value > b.ranking_value;
+    return a.sites < b.sites;
+  });
   for (const auto& [reason, count] : rejected) stats.candidates_rejected.emplace_back(reason, count);
   stats.seconds.emplace_back("analyse", SecondsSince(t0));
   stats.seconds.emplace_back("total", SecondsSince(t_start));

@@ -106,7 +106,9 @@ struct GraspPlanResult {
   GraspPlanStatus status{GraspPlanStatus::kNoGrasp};
   std::string message;  ///< why, when not kSuccess; notes otherwise.
   std::vector<PlannedGrasp> grasps;  ///< best first.
-  geometry::MeshReport mesh_report;  ///< of the oriented mesh.
+  /// Of the mesh planned on: oriented, and split flat first if its mean edge exceeded the
+  /// fingertip radius (then `triangles` exceeds the input's).
+  geometry::MeshReport mesh_report;
   Eigen::Vector3d reference_point{Eigen::Vector3d::Zero()};  ///< the volume centroid (m, in O).
   double characteristic_length{0};  ///< L (m), one for all grasps.
   GraspPlanStats stats;

@@ -45,3 +45,12 @@ grasp_add_geometry_test(curvature_test geometry/curvature_test.cc)
 grasp_add_geometry_test(surface_query_test geometry/surface_query_test.cc)
 grasp_add_geometry_test(surface_sampling_test geometry/surface_sampling_test.cc)
 grasp_add_geometry_test(clearance_test geometry/clearance_test.cc)
+
+function(grasp_add_planner_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE grasp::planner grasp_geometry_test_support GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+grasp_add_planner_test(grasp_planner_test planner/grasp_planner_test.cc)

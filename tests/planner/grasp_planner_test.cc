@@ -1,0 +1,274 @@
+// End-to-end tests of PlanGrasps(): every returned grasp is re-checked here by brute
+// force against the mesh, and the physics that analytic shapes fix is asserted.
+#include "planner/grasp_planner.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "geometry/mesh_loader.h"
+#include "geometry/mesh_validation.h"
+#include "geometry/surface_query.h"
+#include "tests/geometry/analytic_meshes.h"
+
+namespace grasp::planner {
+namespace {
+
+using Eigen::Vector3d;
+using geometry::TriangleMesh;
+using ::testing::HasSubstr;
+
+struct Nearest {
+  double distance{1e300};
+  Vector3d face_normal{Vector3d::Zero()};
+};
+
+/// The nearest face to p, over every face (no acceleration structure).
+Nearest BruteForceNearest(const TriangleMesh& mesh, const Vector3d& p) {
+  Nearest best;
+  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) {
+    const Vector3d a = mesh.Corner(f, 0), b = mesh.Corner(f, 1), c = mesh.Corner(f, 2);
+    const double d = (geometry::ClosestPointOnTriangle(p, a, b, c) - p).norm();
+    if (d < best.distance) {
+      best.distance = d;
+      best.face_normal = (b - a).cross(c - a).normalized();
+    }
+  }
+  return best;
+}
+
+/// Re-checks a plan's grasps against the (oriented) mesh by brute force.
+/// @param max_normal_angle_deg  reported normal against the nearest face's normal.
+void CheckPlanIndependently(const TriangleMesh& input, const HandModel& hand, const GraspPlanRequest& request,
+                            const GraspPlanResult& result, double max_normal_angle_deg) {
+  TriangleMesh mesh = input;
+  geometry::OrientAndValidate(&mesh);
+  const double r = hand.tip_radius;
+  double previous = std::numeric_limits<double>::infinity();
+  for (std::size_t g = 0; g < result.grasps.size(); ++g) {
+    SCOPED_TRACE("grasp " + std::to_string(g));
+    const PlannedGrasp& grasp = result.grasps[g];
+    ASSERT_EQ(static_cast<int>(grasp.contacts.size()), hand.fingers);
+    // Sorted, best first.
+    EXPECT_LE(grasp.ranking_value, previous);
+    previous = grasp.ranking_value;
+    Vector3d force = Vector3d::Zero(), moment = Vector3d::Zero();
+    double normal_sum = 0;
+    for (std::size_t i = 0; i < grasp.contacts.size(); ++i) {
+      SCOPED_TRACE("contact " + std::to_string(i));
+      const stability::Contact& c = grasp.contacts[i];
+      // On the mesh, with a normal that agrees with the surface there.
+      const Nearest nearest = BruteForceNearest(mesh, c.p_OC);
+      EXPECT_LT(nearest.distance, 1e-9);
+      EXPECT_NEAR(c.nhat_C.norm(), 1.0, 1e-12);
+      EXPECT_GT(c.nhat_C.dot(nearest.face_normal), std::cos(max_normal_angle_deg * M_PI / 180));
+      // Frictionless: the finger presses along the normal.
+      const double fn = -c.f_C.dot(c.nhat_C);
+      EXPECT_GT(fn, 0);
+      EXPECT_LT(c.f_C.cross(c.nhat_C).norm(), 1e-12 * c.f_C.norm());
+      normal_sum += fn;
+      force += c.f_C;
+      moment += (c.p_OC - result.reference_point).cross(c.f_C);
+      // The fingertip sphere does not cut into the object beyond the tolerance.
+      const Vector3d centre = c.p_OC + r * c.nhat_C;
+      EXPECT_NEAR((centre - grasp.fingertip_centers[i]).norm(), 0, 1e-12);
+      EXPECT_GE(BruteForceNearest(mesh, centre).distance, r - request.penetration_tolerance - 1e-12);
+      // The link keeps its radius from the object along its axis.
+      for (int k = 0; k <= 10; ++k) {
+        const Vector3d q = centre + (hand.link_length * k / 10.0) * grasp.approach[i];
+        EXPECT_GE(BruteForceNearest(mesh, q).distance, hand.link_radius - 1e-12) << "link point " << k;
+      }
+      // Fingers apart, within the span.
+      for (std::size_t j = 0; j < i; ++j) {
+        const double d = (grasp.fingertip_centers[i] - grasp.fingertip_centers[j]).norm();
+        EXPECT_GE(d, hand.min_spacing);
+        EXPECT_LE(d, hand.max_span);
+      }
+    }
+    // Static equilibrium (A2) at the grip force.
+    EXPECT_NEAR(normal_sum / hand.fingers, hand.grip_force, 1e-9 * hand.grip_force);
+    EXPECT_LT(force.norm(), 1e-9 * normal_sum);
+    EXPECT_LT(moment.norm(), 1e-9 * normal_sum * result.characteristic_length);
+    EXPECT_TRUE(grasp.analysis.in_equilibrium);
+    EXPECT_EQ(grasp.ranking_value, grasp.analysis.frictionless.ranking_value);
+  }
+}
+
+TriangleMesh Scaled(TriangleMesh mesh, const Vector3d& axes) {
+  for (Eigen::Index v = 0; v < mesh.num_vertices(); ++v) {
+    const Vector3d x = mesh.V.row(v).transpose();
+    mesh.V.row(v) = axes.cwiseProduct(x).transpose();
+  }
+  return mesh;
+}
+
+TEST(GraspPlannerTest, SphereGraspsHaveThreeFreeRotations) {
+  // A sphere's surface is unchanged by any rotation about its centre, so the frictionless
+  // stiffness has three zero rotational modes there, whatever the contacts.
+  const TriangleMesh sphere = Scaled(geometry::testing::MakeCubeSphere(24), Vector3d::Constant(0.04));
+  HandModel hand;
+  GraspPlanRequest request;
+  request.top_k = 8;
+  const GraspPlanResult result = PlanGrasps(sphere, hand, request);
+  ASSERT_TRUE(result.is_success()) << result.message;
+  ASSERT_EQ(result.grasps.size(), 8u);
+  CheckPlanIndependently(sphere, hand, request, result, 6.0);
+  for (const PlannedGrasp& g : result.grasps) {
+    const stability::Vector6d lambda = g.analysis.frictionless.modes.scaled_eigenvalues;
+    const double largest = lambda.cwiseAbs().maxCoeff();
+    // Three near zero (the fitted curvature and the turned normals are within ~1% of the
+    // sphere's), three translations far from it.
+    int near_zero = 0;
+    for (int k = 0; k < 6; ++k) near_zero += std::abs(lambda[k]) < 0.02 * largest ? 1 : 0;
+    EXPECT_EQ(near_zero, 3) << lambda.transpose();
+    EXPECT_NE(g.analysis.verdict, stability::Verdict::kStableWithOrWithoutFriction);
+  }
+}
+
+TEST(GraspPlannerTest, ThreeFingersOnAConvexEllipsoidNeedFriction) {
+  // Three convex fingertips on a convex object: the frictionless grasp is unstable (the
+  // contacts' normals are coplanar, and nothing resists tilting out of that plane) but
+  // rolling with friction can hold it.
+  const TriangleMesh ellipsoid = Scaled(geometry::testing::MakeCubeSphere(24), Vector3d(0.05, 0.035, 0.03));
+  HandModel hand;
+  GraspPlanRequest request;
+  request.top_k = 20;
+  const GraspPlanResult result = PlanGrasps(ellipsoid, hand, request);
+  ASSERT_TRUE(result.is_success()) << result.message;
+  CheckPlanIndependently(ellipsoid, hand, request, result, 6.0);
+  int with_friction = 0;
+  for (const PlannedGrasp& g : result.grasps) {
+    EXPECT_NE(g.analysis.verdict, stability::Verdict::kStableWithOrWithoutFriction);
+    with_friction += g.analysis.verdict == stability::Verdict::kStableWithFriction ? 1 : 0;
+  }
+  EXPECT_GT(with_friction, 0);
+}
+
+TEST(GraspPlannerTest, FindsFrictionlessStableGraspsInsideATorus) {
+  // The hole of a torus is concave around the axis: fingertips pressing outward on its
+  // wall are held by the surface's own curvature, without friction.
+  const TriangleMesh torus = geometry::testing::MakeTorus(0.05, 0.025, 96, 48);
+  HandModel hand;
+  hand.link_length = 0;  // tips only: links along the normals would cross the hole
+  GraspPlanRequest request;
+  request.top_k = 10;
+  const GraspPlanResult result = PlanGrasps(torus, hand, request);
+  ASSERT_TRUE(result.is_success()) << result.message;
+  CheckPlanIndependently(torus, hand, request, result, 6.0);
+  ASSERT_FALSE(result.grasps.empty());
+  const PlannedGrasp& best = result.grasps.front();
+  EXPECT_EQ(best.analysis.verdict, stability::Verdict::kStableWithOrWithoutFriction);
+  // It holds on the hole's wall, where the surface curves away from the finger around the
+  // axis (κ2 ≈ -1/(R - r) = -40 /m).
+  int concave = 0;
+  for (const stability::Contact& c : best.contacts) {
+    if (c.kappa2 < 0) {
+      ++concave;
+      EXPECT_LT(std::hypot(c.p_OC.x(), c.p_OC.y()), 0.05);
+      EXPECT_NEAR(c.kappa2, -40.0, 4.0);
+    }
+  }
+  EXPECT_GE(concave, 1);
+}
+
+TEST(GraspPlannerTest, TwoFingerGraspsAreRankedWithoutTheSpin) {
+  const TriangleMesh ellipsoid = Scaled(geometry::testing::MakeCubeSphere(24), Vector3d(0.05, 0.035, 0.03));
+  HandModel hand;
+  hand.fingers = 2;
+  GraspPlanRequest request;
+  request.top_k = 5;
+  const GraspPlanResult result = PlanGrasps(ellipsoid, hand, request);
+  ASSERT_TRUE(result.is_success()) << result.message;
+  CheckPlanIndependently(ellipsoid, hand, request, result, 6.0);
+  for (const PlannedGrasp& g : result.grasps) {
+    EXPECT_EQ(g.family, CandidateFamily::kAntipodal);
+    EXPECT_TRUE(g.analysis.spin_mode.has_value());
+    EXPECT_TRUE(g.analysis.frictionless.modes.spin_mode_excluded);
+  }
+}
+
+TEST(GraspPlannerTest, OutputDoesNotDependOnThreadsOrRun) {
+  const TriangleMesh ellipsoid = Scaled(geometry::testing::MakeCubeSphere(20), Vector3d(0.05, 0.035, 0.03));
+  HandModel hand;
+  hand.fingers = 4;
+  GraspPlanRequest request;
+  request.top_k = 10;
+  request.threads = 1;
+  const GraspPlanResult one = PlanGrasps(ellipsoid, hand, request);
+  request.threads = 2;
+  const GraspPlanResult two = PlanGrasps(ellipsoid, hand, request);
+  const GraspPlanResult again = PlanGrasps(ellipsoid, hand, request);
+  ASSERT_TRUE(one.is_success()) << one.message;
+  for (const GraspPlanResult* other : {&two, &again}) {
+    ASSERT_EQ(one.grasps.size(), other->grasps.size());
+    EXPECT_EQ(one.stats.candidates_ranked, other->stats.candidates_ranked);
+    for (std::size_t g = 0; g < one.grasps.size(); ++g) {
+      EXPECT_EQ(one.grasps[g].sites, other->grasps[g].sites);
+      EXPECT_EQ(one.grasps[g].ranking_value, other->grasps[g].ranking_value);  // bitwise
+      for (std::size_t i = 0; i < one.grasps[g].contacts.size(); ++i) {
+        EXPECT_EQ(one.grasps[g].contacts[i].p_OC, other->grasps[g].contacts[i].p_OC);
+        EXPECT_EQ(one.grasps[g].contacts[i].f_C, other->grasps[g].contacts[i].f_C);
+      }
+    }
+  }
+}
+
+TEST(GraspPlannerTest, TakesVertexAndFaceArrays) {
+  const TriangleMesh box = geometry::testing::MakeBox(Vector3d(0.03, 0.04, 0.05));
+  // 8 vertices and 12 faces: the planner splits it flat so the curvature fits have vertices.
+  HandModel hand;
+  hand.fingers = 4;
+  const GraspPlanResult result = PlanGrasps(box.V, box.F, hand);
+  ASSERT_TRUE(result.is_success()) << result.message;
+  CheckPlanIndependently(box, hand, {}, result, 3.0);
+}
+
+TEST(GraspPlannerTest, ReportsWhyNothingWasFound) {
+  // A 3 mm bead: no two fingertips 25 mm apart can touch it.
+  const TriangleMesh bead = Scaled(geometry::testing::MakeCubeSphere(8), Vector3d::Constant(0.003));
+  const GraspPlanResult result = PlanGrasps(bead, HandModel{});
+  EXPECT_EQ(result.status, GraspPlanStatus::kNoGrasp);
+  EXPECT_THAT(result.message, HasSubstr("can hold a fingertip of radius 0.01 m"));
+  EXPECT_TRUE(result.grasps.empty());
+}
+
+TEST(GraspPlannerTest, RejectsAnInvalidHandNamingTheField) {
+  const TriangleMesh box = geometry::testing::MakeBox(Vector3d(0.03, 0.04, 0.05));
+  HandModel hand;
+  hand.fingers = 7;
+  EXPECT_THAT([&] { PlanGrasps(box, hand); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("hand.fingers = 7")));
+  hand = HandModel{};
+  hand.link_radius = 0.02;
+  EXPECT_THAT([&] { PlanGrasps(box, hand); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("hand.link_radius")));
+  GraspPlanRequest request;
+  request.top_k = 0;
+  EXPECT_THAT([&] { PlanGrasps(box, HandModel{}, request); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("request.top_k = 0")));
+}
+
+TEST(GraspPlannerTest, FindsFiftyGraspsOnYcbMeshesForThreeAndFourFingers) {
+  for (const char* name : {"ycb_006_mustard_bottle.obj", "ycb_003_cracker_box.obj", "ycb_025_mug.obj"}) {
+    const geometry::LoadedMesh loaded = geometry::LoadMesh(std::string(GRASP_SHARED_MESHES) + "/" + name);
+    for (int fingers : {3, 4}) {
+      SCOPED_TRACE(std::string(name) + ", " + std::to_string(fingers) + " fingers");
+      HandModel hand;
+      hand.fingers = fingers;
+      GraspPlanRequest request;
+      request.top_k = 50;
+      const GraspPlanResult result = PlanGrasps(loaded.mesh, hand, request);
+      ASSERT_TRUE(result.is_success()) << result.message;
+      EXPECT_EQ(result.grasps.size(), 50u);
+      // Distinct contact sets.
+      std::set<std::vector<int>> distinct;
+      for (const PlannedGrasp& g : result.grasps) distinct.insert(g.sites);
+      EXPECT_EQ(distinct.size(), result.grasps.size());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace grasp::planner
