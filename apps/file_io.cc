@@ -1,5 +1,6 @@
 #include "apps/file_io.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -31,6 +32,18 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
   std::string pattern = (dir / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
   const int fd = mkstemp(pattern.data());
   if (fd < 0) throw std::runtime_error(path + ": cannot create a temporary file: " + std::strerror(errno));
+  // mkstemp makes the file private (0600): give it the mode a plain new file would have,
+  // or the mode of the file it replaces.
+  struct stat existing {};
+  mode_t mode = 0;
+  if (stat(path.c_str(), &existing) == 0) {
+    mode = existing.st_mode & 07777;
+  } else {
+    const mode_t mask = umask(0);
+    umask(mask);
+    mode = 0666 & ~mask;
+  }
+  fchmod(fd, mode);
   const char* data = text.data();
   std::size_t left = text.size();
   bool ok = true;

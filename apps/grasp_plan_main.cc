@@ -9,10 +9,19 @@
 #include "apps/file_io.h"
 #include "apps/plan_json.h"
 #include "geometry/mesh_loader.h"
+#include "geometry/scene_export.h"
 
 namespace {
 
 constexpr int kExitNoGrasp = 3;
+
+/// The assimp exporter id for a scene file's extension.
+std::string SceneFormatFor(const std::string& path) {
+  const std::string ext = path.substr(path.find_last_of('.') + 1);
+  if (ext == "glb") return "glb2";
+  if (ext == "ply" || ext == "stl" || ext == "obj") return ext == "stl" ? "stlb" : ext;
+  throw std::invalid_argument(path + ": --export-scene writes .glb (binary glTF 2), .ply, .stl or .obj");
+}
 
 }  // namespace
 
@@ -33,6 +42,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = request_defaults.seed;
   double time_limit = 0;
   bool quiet = false;
+  std::string scene_path;
   app.add_option("MESH", mesh_path, "object mesh, any format assimp reads (OBJ, STL, PLY, glTF, ...)")->required();
   app.add_option("--hand", hand_path, "hand file (JSON, docs/grasp-plan.md); flags below override it");
   app.add_option("--fingers", fingers, "number of fingers, 2 to 5 (default 3)");
@@ -55,7 +65,12 @@ int main(int argc, char** argv) {
   app.add_option("--output,-o", output_path, "write the whole plan to this file (written atomically)");
   app.add_option("--format", format, "format of --output (or of stdout without it): json or csv")
       ->check(CLI::IsMember({"json", "csv"}));
+  app.add_option("--export-scene", scene_path,
+                 "write the mesh with every reported grasp's fingertips and links (nodes grasp1, grasp2, ...) "
+                 "as .glb (any glTF viewer), .ply, .stl or .obj");
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
+  app.footer("Exit codes: 0 grasps found; 3 none found (stderr and the output say why); 2 bad input (one line "
+             "on stderr, nothing on stdout, no file written); 1 internal error.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -101,6 +116,7 @@ int main(int argc, char** argv) {
       request.on_stage = [](const std::string& stage) { std::cerr << "\rgrasp-plan: " << stage << "...      " << std::flush; };
     }
 
+    const std::string scene_format = scene_path.empty() ? "" : SceneFormatFor(scene_path);
     grasp::geometry::MeshLoadOptions load;
     if (!units.empty()) load.scale_to_m = grasp::geometry::MetresPer(grasp::geometry::ParseLengthUnit(units));
     if (scale != 0) load.scale_to_m = scale;
@@ -112,9 +128,17 @@ int main(int argc, char** argv) {
     for (const std::string& w : result.mesh_report.warnings)
       std::cerr << "grasp-plan: warning: " << mesh_path << ": " << w << "\n";
 
-    const grasp::io::PlannedMeshInfo info{mesh_path, load.scale_to_m};
+    const grasp::io::PlannedMeshInfo info{mesh_path, load.scale_to_m, static_cast<long>(loaded.mesh.num_faces())};
     const std::string document = format == "csv" ? grasp::io::PlanToCsv(result)
                                                  : grasp::io::PlanToJson(result, info, hand, request).dump(2) + "\n";
+    if (!scene_path.empty()) {
+      std::vector<grasp::geometry::SceneFinger> fingers;
+      for (std::size_t g = 0; g < result.grasps.size(); ++g)
+        for (std::size_t i = 0; i < result.grasps[g].contacts.size(); ++i)
+          fingers.push_back({result.grasps[g].fingertip_centers[i], result.grasps[g].approach[i], hand.tip_radius,
+                             hand.link_radius, hand.link_length, static_cast<int>(g + 1)});
+      grasp::io::WriteFileAtomically(scene_path, grasp::geometry::ExportGraspScene(loaded.mesh, fingers, scene_format));
+    }
     if (!output_path.empty()) {
       grasp::io::WriteFileAtomically(output_path, document);
       std::cout << grasp::io::FormatPlanTable(result, top);

@@ -96,7 +96,8 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
   json j;
   const geometry::MeshReport& m = result.mesh_report;
   j["mesh"] = {{"file", mesh.file},
-               {"triangles", m.triangles},
+               {"triangles", mesh.triangles},
+               {"triangles_planned", m.triangles},
                {"vertices", m.vertices},
                {"units_scale", mesh.units_scale},
                {"watertight", m.watertight},

@@ -21,6 +21,7 @@ nlohmann::json HandToJson(const planner::HandModel& hand);
 struct PlannedMeshInfo {
   std::string file;
   double units_scale{1.0};  ///< metres per file unit.
+  long triangles{0};  ///< as loaded (a coarse mesh is planned on after a flat split).
 };
 
 /// The whole plan (docs/grasp-plan.md): mesh, hand, request, reference point, L, the

@@ -8,6 +8,7 @@ add_library(grasp_geometry
   surface_point_geometry.cc
   surface_sampling.cc
   mesh_subdivision.cc
+  scene_export.cc
   clearance.cc)
 add_library(grasp::geometry ALIAS grasp_geometry)
 target_include_directories(grasp_geometry PUBLIC ${PROJECT_SOURCE_DIR})

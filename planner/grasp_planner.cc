@@ -285,9 +285,12 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
   // Stage 1: the object's tools, built once.
   stage("prepare");
   Clock::time_point t0 = Clock::now();
-  // A coarse mesh (a CAD box of 12 triangles) is split flat until its edges are about a
-  // quarter of the fingertip radius, so the curvature fits and the sites have vertices near them.
-  geometry::TriangleMesh mesh = geometry::RefineCoarseMesh(input, 0.25 * hand.tip_radius);
+  // A coarse mesh (mean edge above the fingertip radius: a CAD box of 12 triangles) is
+  // split flat until its edges are a quarter of that radius, so that the curvature fits
+  // and the sites have vertices near them, and the fits stay within one face.
+  geometry::TriangleMesh mesh = geometry::MeanEdgeLength(input) > hand.tip_radius
+                                    ? geometry::RefineCoarseMesh(input, 0.25 * hand.tip_radius)
+                                    : input;
   result.mesh_report = geometry::OrientAndValidate(&mesh);
   if (mesh.num_faces() == 0 || !(result.mesh_report.surface_area > 0)) {
     result.status = GraspPlanStatus::kInvalidMesh;

@@ -107,7 +107,7 @@ struct GraspPlanResult {
   std::string message;  ///< why, when not kSuccess; notes otherwise.
   std::vector<PlannedGrasp> grasps;  ///< best first.
   /// Of the mesh planned on: oriented, and split flat first if its mean edge exceeded the
-  /// fingertip radius (then `triangles` exceeds the input's).
+  /// fingertip radius (then `triangles` exceeds the input's; see PlanGrasps()).
   geometry::MeshReport mesh_report;
   Eigen::Vector3d reference_point{Eigen::Vector3d::Zero()};  ///< the volume centroid (m, in O).
   double characteristic_length{0};  ///< L (m), one for all grasps.

@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# CLI contract of grasp-plan: the table and the JSON, grasps fed back to grasp-stability give
+# the same numbers, determinism across threads, exit codes, and no output file on error.
+# Usage: grasp_plan_cli_test.sh GRASP_PLAN GRASP_STABILITY SOURCE_DIR
+set -u
+plan=$1
+stability=$2
+src=$3
+mesh=$src/meshes/ycb_006_mustard_bottle.obj
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0
+failed=0
+fail() { echo "FAIL $1"; failed=$((failed + 1)); }
+ok() { passed=$((passed + 1)); }
+run() { "$plan" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null; echo $?; }
+
+# The main job: a ranked table on stdout, the whole plan in the JSON file.
+if [ "$(run "$mesh" --top 5 --candidates 3000 -o "$tmp/plan.json")" -eq 0 ] && grep -q "^1 " "$tmp/out" \
+   && grep -q "^5 " "$tmp/out" && ! grep -q "^6 " "$tmp/out" \
+   && jq -e '.status == "success" and (.grasps | length) == 5 and .mesh.triangles == 16380
+             and (.hand.fingers == 3) and (.stats.candidates_ranked > 0) and (.reference_point | length) == 3
+             and ([.grasps[].ranking_value] | . == (sort | reverse))' "$tmp/plan.json" >/dev/null; then
+  ok
+else
+  fail "main job: $(cat "$tmp/err")"
+fi
+
+# Every reported grasp, fed back to grasp-stability, gives the same numbers.
+for k in 0 4; do
+  jq ".grasps[$k] | {reference_point, characteristic_length, contacts}" "$tmp/plan.json" >"$tmp/g$k.json"
+  if "$stability" --json "$tmp/g$k.json" >"$tmp/s$k.json" 2>"$tmp/err" \
+     && jq -e --slurpfile s "$tmp/s$k.json" \
+        ".grasps[$k] as \$g | \$s[0] as \$t | (\$g.frictionless.hessian == \$t.frictionless.hessian)
+         and (\$g.frictionless.ranking_value == \$t.frictionless.ranking_value)
+         and (\$g.frictional.ranking_value == \$t.frictional.ranking_value) and (\$g.verdict == \$t.verdict)
+         and (\$g.frictionless.force_range == \$t.frictionless.force_range)
+         and \$t.equilibrium_residual.in_equilibrium" "$tmp/plan.json" >/dev/null; then
+    ok
+  else
+    fail "grasp $k fed back: $(cat "$tmp/err")"
+  fi
+done
+
+# Byte-identical for 1 and 2 threads and across runs, apart from the timings.
+strip() { jq 'del(.stats.seconds)' "$1"; }
+run "$mesh" --fingers 4 --top 5 --candidates 2000 --threads 1 -o "$tmp/t1.json" >/dev/null
+run "$mesh" --fingers 4 --top 5 --candidates 2000 --threads 2 -o "$tmp/t2.json" >/dev/null
+run "$mesh" --fingers 4 --top 5 --candidates 2000 --threads 2 -o "$tmp/t3.json" >/dev/null
+if [ -s "$tmp/t1.json" ] && cmp -s <(strip "$tmp/t1.json") <(strip "$tmp/t2.json") \
+   && cmp -s <(strip "$tmp/t2.json") <(strip "$tmp/t3.json"); then ok; else fail "determinism"; fi
+
+# CSV: a header and one row per grasp.
+if [ "$(run "$mesh" --top 3 --candidates 2000 --format csv -o "$tmp/plan.csv")" -eq 0 ] \
+   && [ "$(wc -l <"$tmp/plan.csv")" -eq 4 ] && head -1 "$tmp/plan.csv" | grep -q "^rank,family,ranking_value"; then
+  ok
+else
+  fail "csv"
+fi
+
+# A hand file, overridden by a flag.
+printf '{"fingers": 4, "tip_radius": 0.008, "link_radius": 0.005, "min_spacing": 0.02, "grip_force": 3}\n' >"$tmp/hand.json"
+if [ "$(run "$mesh" --hand "$tmp/hand.json" --force 2 --top 2 --candidates 2000 -o "$tmp/h.json")" -eq 0 ] \
+   && jq -e '.hand.fingers == 4 and .hand.tip_radius == 0.008 and .hand.grip_force == 2
+             and (.grasps[0].contacts | length) == 4' "$tmp/h.json" >/dev/null; then
+  ok
+else
+  fail "hand file: $(cat "$tmp/err")"
+fi
+
+# Bad input: exit 2, one line naming the problem, nothing on stdout, no output file.
+printf '{"fingers": 3, "tip_radus": 0.01}\n' >"$tmp/typo.json"
+printf '{"fingers": "three"}\n' >"$tmp/type.json"
+printf 'not a mesh\n' >"$tmp/garbage.obj"
+for c in "$tmp/absent.obj|absent.obj" \
+         "$tmp|is a directory" \
+         "$tmp/garbage.obj|garbage.obj" \
+         "$mesh --fingers 7|hand.fingers = 7" \
+         "$mesh --tip-radius -0.01|hand.tip_radius" \
+         "$mesh --friction -1|hand.friction" \
+         "$mesh --top 0|request.top_k = 0" \
+         "$mesh --hand $tmp/typo.json|typo.json: tip_radus: unknown field" \
+         "$mesh --hand $tmp/type.json|type.json: fingers: expected a number" \
+         "$mesh --no-such-flag|no-such-flag" \
+         "$mesh --units furlong|furlong" \
+         "$mesh --units mm --scale 2|excludes"; do
+  rm -f "$tmp/bad.json"
+  # shellcheck disable=SC2086
+  code=$(run ${c%%|*} -o "$tmp/bad.json")
+  if [ "$code" -eq 2 ] && [ ! -s "$tmp/out" ] && [ ! -e "$tmp/bad.json" ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] \
+     && grep -q -- "${c#*|}" "$tmp/err"; then
+    ok
+  else
+    fail "bad input '${c%%|*}': exit $code, $(cat "$tmp/err")"
+  fi
+done
+
+# No grasp: exit 3 with the reason, and the plan still written (status no_grasp).
+if [ "$(run "$mesh" --span 0.03 -o "$tmp/none.json")" -eq 3 ] && grep -q "no equilibrium grasp found" "$tmp/err" \
+   && jq -e '.status == "no_grasp" and (.grasps | length) == 0' "$tmp/none.json" >/dev/null; then
+  ok
+else
+  fail "no grasp: $(cat "$tmp/err")"
+fi
+
+# An existing output survives a failed run untouched.
+echo '{"old": true}' >"$tmp/keep.json"
+run "$mesh" --fingers 9 -o "$tmp/keep.json" >/dev/null
+if [ "$(cat "$tmp/keep.json")" = '{"old": true}' ] && [ -z "$(ls -A "$tmp" | grep '\.tmp\.')" ]; then ok; else fail "old output kept"; fi
+
+# --help documents every option and the exit codes.
+if [ "$(run --help)" -eq 0 ] && grep -q -- "--time-limit" "$tmp/out" && grep -q -- "--export-scene" "$tmp/out" \
+   && grep -q "Exit codes" "$tmp/out"; then ok; else fail "help"; fi
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
