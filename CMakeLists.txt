@@ -45,3 +45,22 @@ if(GRASP_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# `cmake --install` exports the libraries as a package: find_package(grasp_planner) gives
+# grasp::planner, grasp::geometry and grasp::stability (tests/install builds a consumer).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS grasp_stability grasp_geometry grasp_planner EXPORT grasp_plannerTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+foreach(module stability geometry planner)
+  install(DIRECTORY ${module}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${module} FILES_MATCHING PATTERN "*.h")
+endforeach()
+install(TARGETS grasp-plan grasp-stability grasp-inspect RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(GRASP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/grasp_planner)
+install(EXPORT grasp_plannerTargets NAMESPACE grasp:: DESTINATION ${GRASP_CMAKE_DIR})
+configure_package_config_file(cmake/grasp_plannerConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/grasp_plannerConfig.cmake INSTALL_DESTINATION ${GRASP_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/grasp_plannerConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/grasp_plannerConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/grasp_plannerConfigVersion.cmake DESTINATION ${GRASP_CMAKE_DIR})

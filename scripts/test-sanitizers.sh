@@ -10,4 +10,6 @@ BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo scripts/build.sh \
   -DGRASP_BUILD_BENCHMARKS=OFF -DGRASP_WERROR=ON
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS="suppressions=$(pwd)/tests/lsan.supp" \
-  ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
+  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E install_consumer
+# (install_consumer is left out: it links an uninstrumented consumer against these
+# instrumented libraries; the Release run of scripts/test.sh covers it.)

@@ -7,5 +7,6 @@ add_library(grasp_stability
   grip_force.cc
   grasp_analysis.cc)
 add_library(grasp::stability ALIAS grasp_stability)
-target_include_directories(grasp_stability PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(grasp_stability PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
+set_target_properties(grasp_stability PROPERTIES EXPORT_NAME stability)
 target_link_libraries(grasp_stability PUBLIC Eigen3::Eigen)

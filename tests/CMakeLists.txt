@@ -57,3 +57,5 @@ grasp_add_planner_test(grasp_planner_test planner/grasp_planner_test.cc)
 add_test(NAME grasp_plan_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_plan_cli_test.sh
                  $<TARGET_FILE:grasp-plan> $<TARGET_FILE:grasp-stability> ${PROJECT_SOURCE_DIR})
+add_test(NAME install_consumer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
