@@ -5,3 +5,7 @@ target_link_libraries(stability_benchmark PRIVATE grasp::stability grasp_test_su
 add_executable(geometry_benchmark geometry_benchmark.cc)
 target_link_libraries(geometry_benchmark PRIVATE grasp::geometry fcl ccd benchmark::benchmark)
 target_compile_definitions(geometry_benchmark PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+
+add_executable(planner_benchmark planner_benchmark.cc)
+target_link_libraries(planner_benchmark PRIVATE grasp::planner benchmark::benchmark OpenMP::OpenMP_CXX)
+target_compile_definitions(planner_benchmark PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")

@@ -2,7 +2,6 @@
 
 #include <optional>
 
-#include "geometry/surface_point_geometry.h"
 
 namespace grasp::planner {
 
@@ -23,21 +22,21 @@ namespace {
 
 ContactSite Prepare(const Eigen::Vector3d& point, const SiteTools& tools, const HandModel& hand,
                     const std::optional<geometry::SupportPlane>& table, double delta) {
-  const geometry::SurfacePointGeometry g =
-      geometry::DescribeSurfaceAt(tools.query, tools.curvature, point, hand.tip_radius);
+  // The point is on a face already (a surface sample): no projection needed.
+  const geometry::SurfaceCurvature curvature = tools.curvature.At(point);
   ContactSite site;
-  site.p_OC = g.projection.p_OS;
-  site.nhat_C = g.curvature.nhat;
-  site.d1_C = g.curvature.d1;
-  site.kappa1 = g.curvature.kappa1;
-  site.kappa2 = g.curvature.kappa2;
+  site.p_OC = point;
+  site.nhat_C = curvature.nhat;
+  site.d1_C = curvature.d1;
+  site.kappa1 = curvature.kappa1;
+  site.kappa2 = curvature.kappa2;
   const double r = hand.tip_radius;
   const double kappa_f = hand.fingertip_curvature();
   const Eigen::Vector3d c_O = site.p_OC + r * site.nhat_C;  // fingertip centre
   const Eigen::Vector3d link_end = c_O + hand.link_length * site.nhat_C;
-  if (!g.curvature.valid) {
+  if (!curvature.valid) {
     site.rejection = SiteRejection::kNoCurvature;
-  } else if (g.near_crease) {
+  } else if (tools.query.NearCrease(point, r)) {
     site.rejection = SiteRejection::kNearCrease;
   } else if (site.kappa2 + kappa_f <= 0 || site.kappa1 + kappa_f <= 0) {
     site.rejection = SiteRejection::kTighterConcavity;

@@ -51,7 +51,8 @@ struct SiteTools {
 
 /// Describes the surface at each point and decides whether a finger of `hand` fits there
 /// (OpenMP-parallel; the result does not depend on the thread count).
-/// @param points  #points sample points on the surface (m, in O).
+/// @param points  #points sample points on the mesh's faces (m, in O), e.g. from
+///   geometry::SampleSurfacePoissonDisk(); they are used as they are, not projected.
 /// @param penetration_tolerance  δ (m) ≥ 0: how deep the fingertip may cut into faces
 ///   near its contact (faceting).
 std::vector<ContactSite> PrepareContactSites(const std::vector<Eigen::Vector3d>& points, const SiteTools& tools,

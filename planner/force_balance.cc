@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "stability/grasp_stiffness.h"
@@ -14,44 +15,66 @@ std::optional<BalancedForces> BalanceForces(const std::vector<Eigen::Vector3d>& 
                                             const Eigen::Vector3d& p_ref, double L, double grip_force,
                                             double min_share) {
   const int n = static_cast<int>(p_OC.size());
+  if (n < 2 || n > kMaxBalancedContacts) return std::nullopt;
+  // Sizes bounded by kMaxBalancedContacts, so nothing here touches the heap.
+  using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBalancedContacts, kMaxBalancedContacts>;
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBalancedContacts, 1>;
   // Step 1: nearly balancing normal magnitudes, closest to equal.
-  Eigen::MatrixXd G(6, n);
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxBalancedContacts> G(6, n);
   for (int i = 0; i < n; ++i) {
     G.block<3, 1>(0, i) = nhat_C[i];
     G.block<3, 1>(3, i) = (p_OC[i] - p_ref).cross(nhat_C[i]) / L;
   }
-  const Eigen::MatrixXd M = G.transpose() * G;
-  const double rho = 0.01 * M.trace() / n;
-  Eigen::MatrixXd regularised = M;
+  Square regularised = Square::Zero(n, n);  // (zeroed first: GCC 12 warns of the max-size storage)
+  regularised.noalias() += G.transpose() * G;
+  const double rho = 0.01 * regularised.trace() / n;
   regularised.diagonal().array() += rho;
-  Eigen::VectorXd phi = regularised.ldlt().solve(Eigen::VectorXd::Constant(n, rho * grip_force));
+  const Vector phi = regularised.ldlt().solve(Vector::Constant(n, rho * grip_force));
   if (!phi.allFinite() || phi.minCoeff() <= 0) return std::nullopt;
 
-  // Step 2: project f = -φ n onto {A f = 0}, A = [I ... I; [c_1×] ... [c_n×]] (6 × 3n).
-  Eigen::MatrixXd A(6, 3 * n);
-  Eigen::VectorXd f(3 * n);
+  // Step 2: project f = -φ n onto {A f = 0}, A = [I ... I; [c_1×] ... [c_n×]] (6 × 3n),
+  // c_i = (p_i - p_ref) / L:  f ← f - Aᵀ (A Aᵀ)⁺ A f, with A Aᵀ and Aᵀ y in closed form.
+  std::array<Eigen::Vector3d, kMaxBalancedContacts> f, c;
+  Eigen::Vector3d c_sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 6, 1> Af = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 6> AAt = Eigen::Matrix<double, 6, 6>::Zero();
   for (int i = 0; i < n; ++i) {
-    A.block<3, 3>(0, 3 * i).setIdentity();
-    A.block<3, 3>(3, 3 * i) = stability::Skew((p_OC[i] - p_ref) / L);
-    f.segment<3>(3 * i) = -phi[i] * nhat_C[i];
+    c[i] = (p_OC[i] - p_ref) / L;
+    f[i] = -phi[i] * nhat_C[i];
+    c_sum += c[i];
+    Af.head<3>() += f[i];
+    Af.tail<3>() += c[i].cross(f[i]);
+    AAt.bottomRightCorner<3, 3>() += c[i].squaredNorm() * Eigen::Matrix3d::Identity() - c[i] * c[i].transpose();
   }
-  // (A Aᵀ) is singular for collinear contacts (no moment about their line): pseudo-inverse.
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(A * A.transpose());
-  const Eigen::Matrix<double, 6, 1> lambda = eig.eigenvalues();
-  const double cutoff = 1e-12 * lambda.cwiseAbs().maxCoeff();
-  Eigen::Matrix<double, 6, 1> y = eig.eigenvectors().transpose() * (A * f);
-  for (int k = 0; k < 6; ++k) y[k] = lambda[k] > cutoff ? y[k] / lambda[k] : 0.0;
-  f -= A.transpose() * (eig.eigenvectors() * y);
+  AAt.topLeftCorner<3, 3>() = n * Eigen::Matrix3d::Identity();
+  AAt.bottomLeftCorner<3, 3>() = stability::Skew(c_sum);
+  AAt.topRightCorner<3, 3>() = -stability::Skew(c_sum);
+  // A Aᵀ is singular for two contacts (no moment about their line): pseudo-inverse then;
+  // otherwise it is positive definite unless all contacts are collinear, and LDLT solves it.
+  Eigen::Matrix<double, 6, 1> y;
+  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(AAt);
+  const double pivot_floor = 1e-12 * AAt.diagonal().maxCoeff();
+  if (n > 2 && ldlt.info() == Eigen::Success && ldlt.vectorD().minCoeff() > pivot_floor) {
+    y = ldlt.solve(Af);
+  } else {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(AAt);
+    const Eigen::Matrix<double, 6, 1> lambda = eig.eigenvalues();
+    const double cutoff = 1e-12 * lambda.cwiseAbs().maxCoeff();
+    y = eig.eigenvectors().transpose() * Af;
+    for (int k = 0; k < 6; ++k) y[k] = lambda[k] > cutoff ? y[k] / lambda[k] : 0.0;
+    y = eig.eigenvectors() * y;
+  }
+  for (int i = 0; i < n; ++i) f[i] -= y.head<3>() + y.tail<3>().cross(c[i]);  // ([c×]ᵀ y = y × c)
 
   BalancedForces out;
   out.f_C.resize(n);
   out.tilt.resize(n);
   double total = 0;
-  for (int i = 0; i < n; ++i) total += f.segment<3>(3 * i).norm();
+  for (int i = 0; i < n; ++i) total += f[i].norm();
   if (!std::isfinite(total) || total <= 0) return std::nullopt;
   const double scale = n * grip_force / total;
   for (int i = 0; i < n; ++i) {
-    out.f_C[i] = scale * f.segment<3>(3 * i);
+    out.f_C[i] = scale * f[i];
     const double magnitude = out.f_C[i].norm();
     if (magnitude < min_share * grip_force) return std::nullopt;
     const double pressing = -out.f_C[i].dot(nhat_C[i]);

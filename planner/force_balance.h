@@ -21,6 +21,9 @@ struct BalancedForces {
   double max_tilt{0};  ///< rad.
 };
 
+/// The most contacts BalanceForces() takes (the hand's fingers).
+inline constexpr int kMaxBalancedContacts = 5;
+
 /// Finds the equilibrium forces nearest to normal pressing, in two steps:
 ///  1. Normal force magnitudes φ ≥ 0 with mean grip_force that nearly balance, from the
 ///     regularised least squares  min |G φ|² + ρ |φ - g 1|²  (G: the unit wrenches
@@ -33,11 +36,12 @@ struct BalancedForces {
 ///     space of the 6×3n grasp map): the smallest change of the forces, nearly all
 ///     tangential, that makes the equilibrium exact. Then the forces are rescaled so the
 ///     mean normal force is grip_force.
-/// @param p_OC, nhat_C  n ≥ 2 contact points (m) and unit outward normals, in O.
+/// @param p_OC, nhat_C  2 ≤ n ≤ kMaxBalancedContacts contact points (m) and unit outward
+///   normals, in O.
 /// @param L  characteristic length (m) > 0 that weighs moments against forces in step 1.
 /// @param min_share  each |f_i| must reach this fraction of grip_force.
 /// @returns std::nullopt when no positive distribution nearly balances (a φ_i ≤ 0, a
-///   force below min_share, or a non-finite number).
+///   force below min_share, a non-finite number, or n out of range).
 std::optional<BalancedForces> BalanceForces(const std::vector<Eigen::Vector3d>& p_OC,
                                             const std::vector<Eigen::Vector3d>& nhat_C,
                                             const Eigen::Vector3d& p_ref, double L, double grip_force,

@@ -16,6 +16,7 @@
 #include "geometry/curvature.h"
 #include "geometry/mesh_loader.h"
 #include "geometry/mesh_subdivision.h"
+#include "geometry/surface_point_geometry.h"
 #include "geometry/surface_query.h"
 #include "geometry/surface_sampling.h"
 #include "planner/contact_sets.h"
@@ -117,21 +118,26 @@ struct Context {
   double min_force_share;
 };
 
-/// Slides a set's contacts on their patches until the normals nearly balance
-/// (RefineOnSurface()), balances the forces exactly (BalanceForces()), turns the normals
-/// onto the forces, and fits the fingers. With `query`, the contacts are first projected
-/// onto the mesh (the patches are the fitted surface, within the mesh's noise of it).
-CandidateRejection Place(const ContactSet& set, const Context& ctx, Placement* out,
-                         const geometry::SurfaceQuery* query = nullptr) {
+/// The surface patches of a set's sites.
+std::vector<SurfacePatch> PatchesOf(const ContactSet& set, const std::vector<ContactSite>& sites) {
   std::vector<SurfacePatch> patches(set.size);
   for (int i = 0; i < set.size; ++i) {
-    const ContactSite& site = ctx.sites[set.site[i]];
+    const ContactSite& site = sites[set.site[i]];
     patches[i] = SurfacePatch{site.p_OC, site.nhat_C, site.d1_C, site.kappa1, site.kappa2};
   }
-  std::vector<Eigen::Vector3d> p(set.size), n(set.size);
-  const std::optional<RefinedContacts> refined =
-      RefineOnSurface(patches, ctx.p_ref, ctx.L, ctx.max_offset, ctx.max_tilt);
-  for (int i = 0; i < set.size; ++i) {
+  return patches;
+}
+
+/// Slides contacts on their patches until the normals nearly balance (RefineOnSurface(),
+/// up to max_offset), balances the forces exactly (BalanceForces()), turns the normals
+/// onto the forces, and fits the fingers. With `query`, the contacts are first projected
+/// onto the mesh (a patch is the fitted surface, within the mesh's noise of it).
+CandidateRejection Place(const std::vector<SurfacePatch>& patches, const Context& ctx, double max_offset,
+                         Placement* out, const geometry::SurfaceQuery* query = nullptr) {
+  const int n_contacts = static_cast<int>(patches.size());
+  std::vector<Eigen::Vector3d> p(n_contacts), n(n_contacts);
+  const std::optional<RefinedContacts> refined = RefineOnSurface(patches, ctx.p_ref, ctx.L, max_offset, ctx.max_tilt);
+  for (int i = 0; i < n_contacts; ++i) {
     p[i] = refined ? refined->p_OC[i] : patches[i].p_OC;
     n[i] = refined ? refined->nhat_C[i] : patches[i].nhat_C;
     if (query) p[i] = query->Project(p[i]).p_OS;
@@ -139,20 +145,20 @@ CandidateRejection Place(const ContactSet& set, const Context& ctx, Placement* o
   const std::optional<BalancedForces> balanced =
       BalanceForces(p, n, ctx.p_ref, ctx.L, ctx.hand.grip_force, ctx.min_force_share);
   if (!balanced || balanced->max_tilt > ctx.max_tilt) return CandidateRejection::kNoEquilibrium;
-  out->contacts.resize(set.size);
-  out->centres.resize(set.size);
-  out->approach.resize(set.size);
+  out->contacts.resize(n_contacts);
+  out->centres.resize(n_contacts);
+  out->approach.resize(n_contacts);
   out->tilt = balanced->tilt;
   const double kappa_f = ctx.hand.fingertip_curvature();
-  for (int i = 0; i < set.size; ++i) {
-    const ContactSite& site = ctx.sites[set.site[i]];
+  for (int i = 0; i < n_contacts; ++i) {
+    const SurfacePatch& patch = patches[i];
     stability::Contact& c = out->contacts[i];
     c.p_OC = p[i];
     c.f_C = balanced->f_C[i];
     c.nhat_C = -c.f_C.normalized();  // the normal the balanced force presses along
-    c.d1_C = (site.d1_C - site.d1_C.dot(c.nhat_C) * c.nhat_C).normalized();
-    c.kappa1 = site.kappa1;
-    c.kappa2 = site.kappa2;
+    c.d1_C = (patch.d1_C - patch.d1_C.dot(c.nhat_C) * c.nhat_C).normalized();
+    c.kappa1 = patch.kappa1;
+    c.kappa2 = patch.kappa2;
     c.kappa_f = kappa_f;
     c.k_C = ctx.hand.stiffness;
     out->centres[i] = c.p_OC + ctx.hand.tip_radius * c.nhat_C;
@@ -165,6 +171,28 @@ CandidateRejection Place(const ContactSet& set, const Context& ctx, Placement* o
     case FingerConflict::kFingersCollide: return CandidateRejection::kFingersCollide;
   }
   return CandidateRejection::kNone;
+}
+
+/// A ranked candidate made exact for reporting: its contacts slid up to ctx.max_offset on
+/// extrapolated site quadrics, so the surface is described afresh where they ended up
+/// (new points: curvature and crease once each), refined again on those patches within
+/// a quarter of the offset, projected onto the mesh and balanced.
+std::optional<std::string> Polish(const ContactSet& set, const Context& ctx, const geometry::SurfaceQuery& query,
+                                  const geometry::CurvatureEstimator& curvature, Placement* out) {
+  Placement ranked;
+  if (Place(PatchesOf(set, ctx.sites), ctx, ctx.max_offset, &ranked) != CandidateRejection::kNone)
+    return std::string("final_no_equilibrium_on_mesh");
+  std::vector<SurfacePatch> patches(set.size);
+  for (int i = 0; i < set.size; ++i) {
+    const geometry::SurfacePointGeometry g =
+        geometry::DescribeSurfaceAt(query, curvature, ranked.contacts[i].p_OC, ctx.hand.tip_radius);
+    if (!g.curvature.valid || g.near_crease) return std::string("final_contact_near_crease");
+    patches[i] = SurfacePatch{g.projection.p_OS, g.curvature.nhat, g.curvature.d1, g.curvature.kappa1,
+                              g.curvature.kappa2};
+  }
+  if (Place(patches, ctx, 0.25 * ctx.max_offset, out, &query) != CandidateRejection::kNone)
+    return std::string("final_no_equilibrium_on_mesh");
+  return std::nullopt;
 }
 
 struct Ranked {
@@ -215,7 +243,7 @@ void EvaluateProposals(const std::vector<ContactSet>& proposals, const Context& 
     for (long i = begin; i < end; ++i) {
       Placement placement;
       Evaluated& e = block[i - begin];
-      e.rejection = Place(proposals[i], ctx, &placement);
+      e.rejection = Place(PatchesOf(proposals[i], ctx.sites), ctx, ctx.max_offset, &placement);
       if (e.rejection == CandidateRejection::kNone && rank) e.rank = Rank(placement.contacts, ctx);
     }
     stats->proposals += end - begin;
@@ -261,9 +289,15 @@ std::optional<std::string> FinalClearance(const Placement& placement, const geom
 double ProposalTilt(double max_tilt) { return 3 * max_tilt; }
 
 /// The voxel edge of the normal-line grid (m): lines sharing a voxel meet within about
-/// it, which tilts their balance by about voxel / L; 4 max_tilt L leaves that to
-/// refinement, and half a site spacing keeps neighbouring sites' lines apart.
-double VoxelSize(double spacing, double max_tilt, double L) { return std::max(0.5 * spacing, 4 * max_tilt * L); }
+/// it, which tilts their balance by about voxel / L; 8 max_tilt L leaves that to
+/// refinement (measured on YCB meshes: 4 finds 40% of the grasps, 12 no more than 8),
+/// and half a site spacing keeps neighbouring sites' lines apart.
+double VoxelSize(double spacing, double max_tilt, double L) { return std::max(0.5 * spacing, 8 * max_tilt * L); }
+
+/// How far refinement may slide a contact from its site (m): two site spacings, so that
+/// the sites' patches together cover the surface several times over (the patches are
+/// extrapolated that far; Polish() then describes the surface afresh where they end).
+double MaxOffset(double spacing) { return 2 * spacing; }
 
 }  // namespace
 
@@ -282,7 +316,7 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
   auto stage = [&](const char* name) {
     if (request.on_stage) request.on_stage(name);
   };
-  // Stage 1: the object's tools, built once.
+  // Stage 1: the object's tools, built once, and the sample points of the contact sites.
   stage("prepare");
   Clock::time_point t0 = Clock::now();
   // A coarse mesh (mean edge above the fingertip radius: a CAD box of 12 triangles) is
@@ -298,22 +332,37 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
     return result;
   }
   result.reference_point = result.mesh_report.centroid;
-  const geometry::SurfaceQuery query(mesh);
-  const geometry::CurvatureEstimator curvature(mesh);
-  const geometry::ClearanceChecker clearance(mesh);
-  stats.seconds.emplace_back("prepare", SecondsSince(t0));
-
-  // Stage 2: contact sites; everything that depends on one point is decided here.
-  stage("sites");
-  t0 = Clock::now();
   const double max_tilt = request.max_normal_tilt_deg * M_PI / 180.0;
   const double spacing = request.site_spacing > 0
                              ? request.site_spacing
                              : std::max(0.5 * hand.tip_radius,
                                         std::sqrt(result.mesh_report.surface_area / request.target_sites));
+  // The FCL BVH is built on one thread while the surface tools are built and the sites
+  // sampled on another: the two are independent and of similar cost.
+  std::optional<geometry::SurfaceQuery> query_storage;
+  std::optional<geometry::CurvatureEstimator> curvature_storage;
+  std::optional<geometry::ClearanceChecker> clearance_storage;
   std::vector<Eigen::Vector3d> points;
-  for (const geometry::SurfaceSample& s : geometry::SampleSurfacePoissonDisk(mesh, spacing, request.seed))
-    points.push_back(s.p_OS);
+#pragma omp parallel sections
+  {
+#pragma omp section
+    clearance_storage.emplace(mesh);
+#pragma omp section
+    {
+      query_storage.emplace(mesh);
+      curvature_storage.emplace(mesh);
+      for (const geometry::SurfaceSample& s : geometry::SampleSurfacePoissonDisk(mesh, spacing, request.seed))
+        points.push_back(s.p_OS);
+    }
+  }
+  const geometry::SurfaceQuery& query = *query_storage;
+  const geometry::CurvatureEstimator& curvature = *curvature_storage;
+  const geometry::ClearanceChecker& clearance = *clearance_storage;
+  stats.seconds.emplace_back("prepare", SecondsSince(t0));
+
+  // Stage 2: contact sites; everything that depends on one point is decided here.
+  stage("sites");
+  t0 = Clock::now();
   // A tip turned by up to max_tilt about its contact sinks up to r (1 - cos max_tilt)
   // into a plane: the per-site test leaves room for that, the final test checks as placed.
   const double site_delta =
@@ -350,7 +399,7 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
   stage("generate");
   t0 = Clock::now();
   const Context ctx{sites, hand, result.reference_point, result.characteristic_length, max_tilt,
-                    0.75 * spacing, request.min_force_share};
+                    MaxOffset(spacing), request.min_force_share};
   const NormalLineGrid lines(sites, VoxelSize(spacing, max_tilt, result.characteristic_length));
   ProposalOptions options;
   options.fingers = hand.fingers;
@@ -416,27 +465,43 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
   t0 = Clock::now();
   stability::GraspAnalysisOptions analysis_options;
   analysis_options.characteristic_length = result.characteristic_length;
-  for (long index : order) {
-    if (static_cast<int>(result.grasps.size()) >= request.top_k) break;
-    Placement placement;
-    if (Place(accepted[index], ctx, &placement, &query) != CandidateRejection::kNone) {
-      ++rejected["final_no_equilibrium_on_mesh"];
-      continue;
+  // In order of rank, in parallel batches: polish, re-check as placed, analyse fully; the
+  // first top_k that pass, in rank order (independent of the thread count).
+  struct Finished {
+    std::optional<std::string> rejection;
+    PlannedGrasp grasp;
+  };
+  const std::size_t batch = static_cast<std::size_t>(request.top_k + 2);
+  for (std::size_t begin = 0; begin < order.size() && static_cast<int>(result.grasps.size()) < request.top_k;
+       begin += batch) {
+    const std::size_t end = std::min(order.size(), begin + batch);
+    std::vector<Finished> done(end - begin);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::size_t k = begin; k < end; ++k) {
+      const long index = order[k];
+      Finished& f = done[k - begin];
+      Placement placement;
+      f.rejection = Polish(accepted[index], ctx, query, curvature, &placement);
+      if (!f.rejection) f.rejection = FinalClearance(placement, clearance, hand, request.penetration_tolerance);
+      if (f.rejection) continue;
+      PlannedGrasp& g = f.grasp;
+      g.contacts = placement.contacts;
+      g.sites.assign(accepted[index].site.begin(), accepted[index].site.begin() + accepted[index].size);
+      g.fingertip_centers = placement.centres;
+      g.approach = placement.approach;
+      for (double t : placement.tilt) g.tilt_deg.push_back(t * 180.0 / M_PI);
+      g.family = accepted[index].family;
+      g.analysis = stability::AnalyzeGrasp(g.contacts, result.reference_point, analysis_options);
+      g.ranking_value = g.analysis.frictionless.ranking_value;
     }
-    if (const std::optional<std::string> reason = FinalClearance(placement, clearance, hand, request.penetration_tolerance)) {
-      ++rejected[*reason];
-      continue;
+    for (Finished& f : done) {
+      if (static_cast<int>(result.grasps.size()) >= request.top_k) break;
+      if (f.rejection) {
+        ++rejected[*f.rejection];
+      } else {
+        result.grasps.push_back(std::move(f.grasp));
+      }
     }
-    PlannedGrasp g;
-    g.contacts = placement.contacts;
-    g.sites.assign(accepted[index].site.begin(), accepted[index].site.begin() + accepted[index].size);
-    g.fingertip_centers = placement.centres;
-    g.approach = placement.approach;
-    for (double t : placement.tilt) g.tilt_deg.push_back(t * 180.0 / M_PI);
-    g.family = accepted[index].family;
-    g.analysis = stability::AnalyzeGrasp(g.contacts, result.reference_point, analysis_options);
-    g.ranking_value = g.analysis.frictionless.ranking_value;
-    result.grasps.push_back(std::move(g));
   }
   // Projection onto the mesh moves the contacts by the fit's distance from it (well under
   // a millimetre), so the final values may differ slightly from the ranked ones: re-sort.

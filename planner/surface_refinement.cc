@@ -17,13 +17,16 @@ Eigen::Vector3d SurfacePatch::NormalAt(const Eigen::Vector2d& u) const {
 std::optional<RefinedContacts> RefineOnSurface(const std::vector<SurfacePatch>& patches,
                                                const Eigen::Vector3d& p_ref, double L, double max_offset, double accept_residual, int iterations) {
   const int n = static_cast<int>(patches.size());
-  const int vars = 3 * n;  // (u1, u2) / max_offset and φ / g per contact
+  if (n < 2 || n > 5) return std::nullopt;
+  const int vars = 3 * n;  // (u1, u2) / max_offset and φ / mean φ per contact
   RefinedContacts out;
   out.offset.assign(n, Eigen::Vector2d::Zero());
   out.p_OC.resize(n);
   out.nhat_C.resize(n);
-  Eigen::VectorXd psi = Eigen::VectorXd::Ones(n);  // φ / g
-  Eigen::MatrixXd J(7, vars);
+  // Sizes bounded by 5 contacts, so nothing here touches the heap in the hot loop.
+  using Vars = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 15, 1>;
+  Vars psi = Vars::Ones(n);  // φ / mean φ
+  Eigen::Matrix<double, 7, Eigen::Dynamic, 0, 7, 15> J(7, vars);
   Eigen::Matrix<double, 7, 1> r;
   for (int it = 0;; ++it) {
     // The wrenches at the current offsets, and the residual with the normalisation row.
@@ -55,9 +58,9 @@ std::optional<RefinedContacts> RefineOnSurface(const std::vector<SurfacePatch>& 
     if (out.residual < 1e-9 || it == iterations) break;
     // The smallest step that zeroes the linearised residual: Δ = -Jᵀ (J Jᵀ + μ I)⁻¹ r;
     // μ keeps collinear contacts (which cannot balance a moment about their line) finite.
-    Eigen::Matrix<double, 7, 7> JJt = J * J.transpose();
+    Eigen::Matrix<double, 7, 7> JJt = J.lazyProduct(J.transpose());
     JJt.diagonal().array() += 1e-10 * JJt.trace() + 1e-300;
-    const Eigen::VectorXd step = -J.transpose() * JJt.ldlt().solve(r);
+    const Vars step = -J.transpose() * JJt.ldlt().solve(r);
     if (!step.allFinite()) return std::nullopt;
     for (int i = 0; i < n; ++i) {
       out.offset[i] += max_offset * step.segment<2>(3 * i);

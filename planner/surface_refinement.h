@@ -38,7 +38,8 @@ struct RefinedContacts {
 /// for the smallest step (offsets in units of max_offset), up to `iterations` times or until the residual is below 1e-9.
 /// @param max_offset  m > 0: no contact moves farther than this from its site.
 /// @returns std::nullopt when a contact would move farther, a force turns non-positive,
-///   or the residual stays above `accept_residual`.
+///   or the residual stays above `accept_residual`; also for fewer than 2 or more than 5
+///   contacts.
 std::optional<RefinedContacts> RefineOnSurface(const std::vector<SurfacePatch>& patches,
                                                const Eigen::Vector3d& p_ref, double L, double max_offset, double accept_residual, int iterations = 4);
 

@@ -161,13 +161,16 @@ TEST(GraspPlannerTest, FindsFrictionlessStableGraspsInsideATorus) {
   const PlannedGrasp& best = result.grasps.front();
   EXPECT_EQ(best.analysis.verdict, stability::Verdict::kStableWithOrWithoutFriction);
   // It holds on the hole's wall, where the surface curves away from the finger around the
-  // axis (κ2 ≈ -1/(R - r) = -40 /m).
+  // axis: at distance ρ = R + r cos v from it, that curvature is cos v / ρ (-40 /m at the
+  // inner equator).
   int concave = 0;
   for (const stability::Contact& c : best.contacts) {
     if (c.kappa2 < 0) {
       ++concave;
-      EXPECT_LT(std::hypot(c.p_OC.x(), c.p_OC.y()), 0.05);
-      EXPECT_NEAR(c.kappa2, -40.0, 4.0);
+      const double rho = std::hypot(c.p_OC.x(), c.p_OC.y());
+      const double cos_v = (rho - 0.05) / 0.025;
+      EXPECT_LT(rho, 0.05);
+      EXPECT_NEAR(c.kappa2, cos_v / rho, 0.05 * std::abs(cos_v / rho) + 0.5);
     }
   }
   EXPECT_GE(concave, 1);

@@ -1,0 +1,78 @@
+// The planner's end-to-end cost against its baseline in the same binary: loading the same
+// mesh with assimp and building its FCL BVH (the least any collision-checked planner does).
+// Also the ranking stage's thread scaling and the cost per ranked candidate.
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <string>
+
+#include "geometry/clearance.h"
+#include "geometry/mesh_loader.h"
+#include "planner/grasp_planner.h"
+
+namespace {
+
+using namespace grasp;
+
+const std::string kMesh = std::string(GRASP_SHARED_MESHES) + "/ycb_006_mustard_bottle.obj";
+
+double StageSeconds(const planner::GraspPlanResult& r, const std::string& stage) {
+  for (const auto& [name, s] : r.stats.seconds)
+    if (name == stage) return s;
+  return 0;
+}
+
+// Baseline: assimp load + FCL BVH build of the same 16k-triangle mesh.
+void BM_LoadAndBuildBvh(benchmark::State& state) {
+  for (auto _ : state) {
+    const geometry::LoadedMesh loaded = geometry::LoadMesh(kMesh);
+    const geometry::ClearanceChecker clearance(loaded.mesh);
+    benchmark::DoNotOptimize(&clearance);
+  }
+}
+BENCHMARK(BM_LoadAndBuildBvh)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// What `grasp-plan MESH --candidates 10000` does: load, plan, analyse the top 10.
+void BM_PlanEndToEnd(benchmark::State& state) {
+  planner::HandModel hand;
+  hand.fingers = static_cast<int>(state.range(0));
+  planner::GraspPlanRequest request;
+  request.max_candidates = 10000;
+  long ranked = 0;
+  double per_candidate_us = 0;
+  for (auto _ : state) {
+    const geometry::LoadedMesh loaded = geometry::LoadMesh(kMesh);
+    const planner::GraspPlanResult result = planner::PlanGrasps(loaded.mesh, hand, request);
+    ranked = result.stats.candidates_ranked;
+    per_candidate_us = 1e6 * (StageSeconds(result, "generate") + StageSeconds(result, "rank")) /
+                       static_cast<double>(std::max<long>(1, ranked));
+    benchmark::DoNotOptimize(result.grasps.data());
+  }
+  state.counters["candidates_ranked"] = static_cast<double>(ranked);
+  // Candidate generation per ranked candidate: proposing, refining, balancing, fitting
+  // and ranking (the generate and rank stages) over the candidates they produced.
+  state.counters["generation_us_per_candidate"] = per_candidate_us;
+}
+BENCHMARK(BM_PlanEndToEnd)->Arg(3)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The ranking stage alone (balance, fit, rank 10k candidates) with 1 and 2 threads,
+// timed by the planner's own stage clock; the rest of the plan is not counted.
+void BM_RankingStage(benchmark::State& state) {
+  const geometry::LoadedMesh loaded = geometry::LoadMesh(kMesh);
+  planner::HandModel hand;
+  planner::GraspPlanRequest request;
+  request.max_candidates = 10000;
+  request.threads = static_cast<int>(state.range(0));
+  long ranked = 0;
+  for (auto _ : state) {
+    const planner::GraspPlanResult result = planner::PlanGrasps(loaded.mesh, hand, request);
+    state.SetIterationTime(StageSeconds(result, "rank"));
+    ranked = result.stats.candidates_ranked;
+  }
+  state.counters["candidates_ranked"] = static_cast<double>(ranked);
+}
+BENCHMARK(BM_RankingStage)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
