@@ -56,7 +56,7 @@ CurvatureEstimator::CurvatureEstimator(const TriangleMesh& mesh, const Curvature
   grid_ = std::make_unique<PointGrid>(mesh.V, radius_);
 }
 
-SurfaceCurvature CurvatureEstimator::At(const Vector3d& p) const {
+SurfaceCurvature CurvatureEstimator::At(const Vector3d& p, const Vector3d* facing) const {
   // One grid query at the largest radius; tighter fits filter the same neighbourhood.
   Neighbourhood hood;
   double gathered = radius_;
@@ -65,6 +65,7 @@ SurfaceCurvature CurvatureEstimator::At(const Vector3d& p) const {
     hood.normals.clear();
     hood.d2.clear();
     grid_->ForEachWithin(p, gathered, [&](int i, double d2) {
+      if (facing && vertex_normals_.row(i).dot(*facing) < 0) return;  // another sheet
       hood.points.push_back(mesh_.V.row(i).transpose());
       hood.normals.push_back(vertex_normals_.row(i).transpose());
       hood.d2.push_back(d2);

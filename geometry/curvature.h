@@ -53,7 +53,11 @@ class CurvatureEstimator {
   explicit CurvatureEstimator(const TriangleMesh& mesh, const CurvatureOptions& options = {});
 
   /// Curvature at the surface near p_OS (m, in O), typically a point on a face.
-  SurfaceCurvature At(const Eigen::Vector3d& p_OS) const;
+  /// @param facing  the normal of the face p_OS lies on, when known: vertices whose normals
+  ///   are turned more than 90° from it belong to another sheet of the surface (the far
+  ///   side of a wall thinner than the fit radius, as in a bowl) and are left out; without
+  ///   it such a fit averages both sides and its normal may point inward.
+  SurfaceCurvature At(const Eigen::Vector3d& p_OS, const Eigen::Vector3d* facing = nullptr) const;
 
   double radius() const { return radius_; }
   double mean_edge_length() const { return mean_edge_; }

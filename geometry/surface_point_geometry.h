@@ -14,8 +14,12 @@ struct SurfacePointGeometry {
   bool near_crease{false};     ///< a crease lies within the fingertip radius.
 };
 
+/// The unit normal of face f by its winding (outward once oriented).
+Eigen::Vector3d FaceNormal(const TriangleMesh& mesh, Eigen::Index f);
+
 /// Projects p onto the surface, and estimates the curvature and the crease flag there.
-/// @param fingertip_radius  m, > 0: the reach of the crease test.
+/// @param fingertip_radius  m, > 0: the reach of the crease test (the far side of a thin
+///   wall within it is not a crease: SurfaceQuery::NearCrease() with the fitted normal).
 SurfacePointGeometry DescribeSurfaceAt(const SurfaceQuery& query, const CurvatureEstimator& curvature,
                                        const Eigen::Vector3d& p, double fingertip_radius);
 

@@ -142,8 +142,14 @@ std::vector<int> SurfaceQuery::FacesWithin(const Vector3d& p, double radius) con
   return faces;
 }
 
-bool SurfaceQuery::NearCrease(const Vector3d& p, double radius) const {
-  const std::vector<int> faces = FacesWithin(p, radius);
+bool SurfaceQuery::NearCrease(const Vector3d& p, double radius, const Vector3d* facing) const {
+  std::vector<int> faces = FacesWithin(p, radius);
+  if (facing) {
+    const double min_dot = std::cos(kBackFaceAngleDeg * M_PI / 180.0);
+    faces.erase(std::remove_if(faces.begin(), faces.end(),
+                               [&](int f) { return face_normals_.row(f).dot(*facing) < min_dot; }),
+                faces.end());
+  }
   if (faces.empty()) return false;
   Vector3d mean = Vector3d::Zero();
   double total = 0.0;

@@ -30,6 +30,9 @@ Eigen::Vector3d ClosestPointOnSegment(const Eigen::Vector3d& p, const Eigen::Vec
 /// scans, whose single-edge dihedral angles often exceed 60°, from counting.
 inline constexpr double kCreaseAngleDeg = 45.0;
 inline constexpr double kCreaseMinShare = 0.15;
+/// Faces turned further than this from the normal at the query point are another sheet of
+/// the surface (the back of a thin wall), not a crease of the sheet the point is on.
+inline constexpr double kBackFaceAngleDeg = 120.0;
 
 struct SurfacePoint {
   Eigen::Vector3d p_OS{Eigen::Vector3d::Zero()};  ///< closest surface point (m, in O).
@@ -48,9 +51,14 @@ class SurfaceQuery {
   /// The closest point of the surface to p (exact: every face that could hold it is checked).
   SurfacePoint Project(const Eigen::Vector3d& p) const;
 
-  /// True when the surface within `radius` (m, the fingertip radius) of p has a crease (see
+  /// True when the surface within `radius` (m, the fingertip's reach) of p has a crease (see
   /// kCreaseAngleDeg); boundary edges within the radius count as one too.
-  bool NearCrease(const Eigen::Vector3d& p, double radius) const;
+  /// @param facing  the outward normal at p, when known: faces turned more than
+  ///   kBackFaceAngleDeg from it are the far side of a thin wall (a bowl, a plate), not
+  ///   part of the surface the fingertip touches, and are ignored.
+  bool NearCrease(const Eigen::Vector3d& p, double radius, const Eigen::Vector3d* facing = nullptr) const;
+
+  const TriangleMesh& mesh() const { return mesh_; }
 
   /// The faces with a point within `radius` of p (exact).
   std::vector<int> FacesWithin(const Eigen::Vector3d& p, double radius) const;

@@ -2,6 +2,8 @@
 
 #include <optional>
 
+#include "geometry/surface_point_geometry.h"
+
 
 namespace grasp::planner {
 
@@ -20,10 +22,12 @@ const char* ToString(SiteRejection reason) {
 
 namespace {
 
-ContactSite Prepare(const Eigen::Vector3d& point, const SiteTools& tools, const HandModel& hand,
+ContactSite Prepare(const geometry::SurfaceSample& sample, const SiteTools& tools, const HandModel& hand,
                     const std::optional<geometry::SupportPlane>& table, double delta) {
   // The point is on a face already (a surface sample): no projection needed.
-  const geometry::SurfaceCurvature curvature = tools.curvature.At(point);
+  const Eigen::Vector3d& point = sample.p_OS;
+  const Eigen::Vector3d facing = geometry::FaceNormal(tools.mesh, sample.face);
+  const geometry::SurfaceCurvature curvature = tools.curvature.At(point, &facing);
   ContactSite site;
   site.p_OC = point;
   site.nhat_C = curvature.nhat;
@@ -36,7 +40,7 @@ ContactSite Prepare(const Eigen::Vector3d& point, const SiteTools& tools, const 
   const Eigen::Vector3d link_end = c_O + hand.link_length * site.nhat_C;
   if (!curvature.valid) {
     site.rejection = SiteRejection::kNoCurvature;
-  } else if (tools.query.NearCrease(point, r)) {
+  } else if (tools.query.NearCrease(point, kCreaseReachInTipRadii * r, &site.nhat_C)) {
     site.rejection = SiteRejection::kNearCrease;
   } else if (site.kappa2 + kappa_f <= 0 || site.kappa1 + kappa_f <= 0) {
     site.rejection = SiteRejection::kTighterConcavity;
@@ -53,7 +57,7 @@ ContactSite Prepare(const Eigen::Vector3d& point, const SiteTools& tools, const 
 
 }  // namespace
 
-std::vector<ContactSite> PrepareContactSites(const std::vector<Eigen::Vector3d>& points, const SiteTools& tools,
+std::vector<ContactSite> PrepareContactSites(const std::vector<geometry::SurfaceSample>& points, const SiteTools& tools,
                                              const HandModel& hand, double penetration_tolerance) {
   std::optional<geometry::SupportPlane> table;
   if (hand.table) table.emplace(hand.table->nhat, hand.table->offset);

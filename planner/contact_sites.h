@@ -13,6 +13,7 @@
 #include "geometry/clearance.h"
 #include "geometry/curvature.h"
 #include "geometry/surface_query.h"
+#include "geometry/surface_sampling.h"
 #include "planner/hand_model.h"
 
 namespace grasp::planner {
@@ -21,7 +22,7 @@ namespace grasp::planner {
 enum class SiteRejection {
   kUsable,
   kNoCurvature,       ///< the curvature fit had too few vertices.
-  kNearCrease,        ///< a crease or boundary within the fingertip radius: no smooth contact.
+  kNearCrease,        ///< a crease or boundary within kCreaseReachInTipRadii: no smooth contact.
   kTighterConcavity,  ///< κ + κ_f ≤ 0: a concavity tighter than the fingertip.
   kTipPenetrates,     ///< the fingertip sphere cuts into the object elsewhere.
   kLinkHits,          ///< the finger link along the approach hits the object.
@@ -42,8 +43,15 @@ struct ContactSite {
   bool usable() const { return rejection == SiteRejection::kUsable; }
 };
 
+/// The crease test looks this many fingertip radii around a contact. A convex crease falls
+/// away from the tip, so only creases near the contact matter; the whole radius would
+/// also flag smooth bodies thinner than the tip (a 9 mm marker under a 10 mm tip, whose
+/// normals turn ±65° within 10 mm) as creased.
+inline constexpr double kCreaseReachInTipRadii = 0.5;
+
 /// The object-side tools a site needs, built once per mesh.
 struct SiteTools {
+  const geometry::TriangleMesh& mesh;  ///< oriented outward.
   const geometry::SurfaceQuery& query;
   const geometry::CurvatureEstimator& curvature;
   const geometry::ClearanceChecker& clearance;
@@ -51,11 +59,12 @@ struct SiteTools {
 
 /// Describes the surface at each point and decides whether a finger of `hand` fits there
 /// (OpenMP-parallel; the result does not depend on the thread count).
-/// @param points  #points sample points on the mesh's faces (m, in O), e.g. from
-///   geometry::SampleSurfacePoissonDisk(); they are used as they are, not projected.
+/// @param samples  points on the mesh's faces (m, in O) with their faces, e.g. from
+///   geometry::SampleSurfacePoissonDisk(); used as they are, not projected.
 /// @param penetration_tolerance  δ (m) ≥ 0: how deep the fingertip may cut into faces
 ///   near its contact (faceting).
-std::vector<ContactSite> PrepareContactSites(const std::vector<Eigen::Vector3d>& points, const SiteTools& tools,
+std::vector<ContactSite> PrepareContactSites(const std::vector<geometry::SurfaceSample>& samples,
+                                             const SiteTools& tools,
                                              const HandModel& hand, double penetration_tolerance);
 
 }  // namespace grasp::planner

@@ -185,7 +185,8 @@ std::optional<std::string> Polish(const ContactSet& set, const Context& ctx, con
   std::vector<SurfacePatch> patches(set.size);
   for (int i = 0; i < set.size; ++i) {
     const geometry::SurfacePointGeometry g =
-        geometry::DescribeSurfaceAt(query, curvature, ranked.contacts[i].p_OC, ctx.hand.tip_radius);
+        geometry::DescribeSurfaceAt(query, curvature, ranked.contacts[i].p_OC,
+                                    kCreaseReachInTipRadii * ctx.hand.tip_radius);
     if (!g.curvature.valid || g.near_crease) return std::string("final_contact_near_crease");
     patches[i] = SurfacePatch{g.projection.p_OS, g.curvature.nhat, g.curvature.d1, g.curvature.kappa1,
                               g.curvature.kappa2};
@@ -335,14 +336,14 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
   const double max_tilt = request.max_normal_tilt_deg * M_PI / 180.0;
   const double spacing = request.site_spacing > 0
                              ? request.site_spacing
-                             : std::max(0.5 * hand.tip_radius,
+                             : std::max(0.25 * hand.tip_radius,
                                         std::sqrt(result.mesh_report.surface_area / request.target_sites));
   // The FCL BVH is built on one thread while the surface tools are built and the sites
   // sampled on another: the two are independent and of similar cost.
   std::optional<geometry::SurfaceQuery> query_storage;
   std::optional<geometry::CurvatureEstimator> curvature_storage;
   std::optional<geometry::ClearanceChecker> clearance_storage;
-  std::vector<Eigen::Vector3d> points;
+  std::vector<geometry::SurfaceSample> points;
 #pragma omp parallel sections
   {
 #pragma omp section
@@ -351,8 +352,7 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
     {
       query_storage.emplace(mesh);
       curvature_storage.emplace(mesh);
-      for (const geometry::SurfaceSample& s : geometry::SampleSurfacePoissonDisk(mesh, spacing, request.seed))
-        points.push_back(s.p_OS);
+      points = geometry::SampleSurfacePoissonDisk(mesh, spacing, request.seed);
     }
   }
   const geometry::SurfaceQuery& query = *query_storage;
@@ -368,7 +368,7 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
   const double site_delta =
       std::max(0.0, request.penetration_tolerance - hand.tip_radius * (1 - std::cos(max_tilt)));
   const std::vector<ContactSite> sites =
-      PrepareContactSites(points, SiteTools{query, curvature, clearance}, hand, site_delta);
+      PrepareContactSites(points, SiteTools{mesh, query, curvature, clearance}, hand, site_delta);
   stats.sites_sampled = static_cast<int>(sites.size());
   {
     std::array<int, kSiteRejectionCount> count{};

@@ -40,7 +40,7 @@ struct HandModel {
   /// Largest distance between two fingertip centres (m).
   double max_span{0.25};
   /// Smallest distance between two fingertip centres (m), ≥ 2 tip_radius.
-  double min_spacing{0.025};
+  double min_spacing{0.022};
   /// Coulomb friction coefficient μ ≥ 0, when the contacts have friction. It sets the
   /// friction cones reported beside H^r; without it only the models are reported.
   std::optional<double> friction;
