@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <map>
 #include <string>
 
 #include "geometry/clearance.h"
@@ -40,9 +41,11 @@ void BM_PlanEndToEnd(benchmark::State& state) {
   request.max_candidates = 10000;
   long ranked = 0;
   double per_candidate_us = 0;
+  std::map<std::string, double> stage_ms;
   for (auto _ : state) {
     const geometry::LoadedMesh loaded = geometry::LoadMesh(kMesh);
     const planner::GraspPlanResult result = planner::PlanGrasps(loaded.mesh, hand, request);
+    for (const auto& [name, seconds] : result.stats.seconds) stage_ms[name] += 1e3 * seconds;
     ranked = result.stats.candidates_ranked;
     per_candidate_us = 1e6 * (StageSeconds(result, "generate") + StageSeconds(result, "rank")) /
                        static_cast<double>(std::max<long>(1, ranked));
@@ -52,6 +55,9 @@ void BM_PlanEndToEnd(benchmark::State& state) {
   // Candidate generation per ranked candidate: proposing, refining, balancing, fitting
   // and ranking (the generate and rank stages) over the candidates they produced.
   state.counters["generation_us_per_candidate"] = per_candidate_us;
+  // Milliseconds per stage, averaged over the iterations.
+  for (const auto& [name, ms] : stage_ms)
+    state.counters[name + "_ms"] = ms / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_PlanEndToEnd)->Arg(3)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
 

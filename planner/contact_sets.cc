@@ -140,8 +140,13 @@ std::vector<ContactSet> ProposeConcurrentSets(const std::vector<ContactSite>& si
   std::vector<Eigen::Vector3d> centre(sites.size());
   for (std::size_t i = 0; i < sites.size(); ++i) centre[i] = sites[i].p_OC + hand.tip_radius * sites[i].nhat_C;
 
-  for (const std::vector<int>& all_lines : cells) {
-    if (static_cast<long>(sets.size()) >= total_limit) break;
+  // Cells are independent: each fills its own list, in parallel, and the lists are joined
+  // in cell order, so the result does not depend on the thread count.
+  std::vector<std::vector<ContactSet>> per_cell_sets(cells.size());
+#pragma omp parallel for schedule(dynamic, 4)
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    const std::vector<int>& all_lines = cells[c];
+    std::vector<ContactSet>& sets = per_cell_sets[c];
     // Cap the lines of a crowded voxel by an even stride through them.
     std::vector<int> lines;
     const int cap = LinesPerVoxelCap(size);
@@ -181,6 +186,10 @@ std::vector<ContactSet> ProposeConcurrentSets(const std::vector<ContactSite>& si
       }
     };
     recurse(recurse, 0, 0);
+  }
+  for (const std::vector<ContactSet>& cell_sets : per_cell_sets) {
+    if (static_cast<long>(sets.size()) >= total_limit) break;
+    sets.insert(sets.end(), cell_sets.begin(), cell_sets.end());
   }
   SortUniqueShuffle(&sets, options.max_proposals, options.seed + 1);
   return sets;

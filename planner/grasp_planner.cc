@@ -8,7 +8,7 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <set>
+#include <unordered_set>
 #include <sstream>
 #include <stdexcept>
 
@@ -118,13 +118,18 @@ struct Context {
   double min_force_share;
 };
 
-/// The surface patches of a set's sites.
-std::vector<SurfacePatch> PatchesOf(const ContactSet& set, const std::vector<ContactSite>& sites) {
-  std::vector<SurfacePatch> patches(set.size);
+/// The surface patches of a set's sites, into `patches` (reused, so the hot loop does
+/// not allocate).
+void PatchesOf(const ContactSet& set, const std::vector<ContactSite>& sites, std::vector<SurfacePatch>* patches) {
+  patches->resize(set.size);
   for (int i = 0; i < set.size; ++i) {
     const ContactSite& site = sites[set.site[i]];
-    patches[i] = SurfacePatch{site.p_OC, site.nhat_C, site.d1_C, site.kappa1, site.kappa2};
+    (*patches)[i] = SurfacePatch{site.p_OC, site.nhat_C, site.d1_C, site.kappa1, site.kappa2};
   }
+}
+std::vector<SurfacePatch> PatchesOf(const ContactSet& set, const std::vector<ContactSite>& sites) {
+  std::vector<SurfacePatch> patches;
+  PatchesOf(set, sites, &patches);
   return patches;
 }
 
@@ -226,10 +231,11 @@ void EvaluateProposals(const std::vector<ContactSet>& proposals, const Context& 
                        const std::optional<Clock::time_point>& deadline, bool rank,
                        std::vector<ContactSet>* accepted, std::vector<Ranked>* ranks,
                        std::map<std::string, long>* rejected, GraspPlanStats* stats) {
-  constexpr long kBlock = 2048;
+  constexpr long kBlock = 4096;  // large enough that the barrier per block costs little
   const long total = static_cast<long>(proposals.size());
   std::vector<Evaluated> block;
-  for (long begin = 0; begin < total; begin += kBlock) {
+  long evaluated = 0, taken = 0;
+  for (long begin = 0, end = 0; begin < total; begin = end) {
     if (static_cast<long>(accepted->size()) >= budget) {
       stats->budget_reached = true;
       return;
@@ -238,18 +244,33 @@ void EvaluateProposals(const std::vector<ContactSet>& proposals, const Context& 
       stats->time_limit_reached = true;
       return;
     }
-    const long end = std::min(total, begin + kBlock);
+    // Once the acceptance rate is known, a block only as large as the rest of the budget
+    // needs (with a margin), so little is evaluated past it. Depends on counts only.
+    long size = kBlock;
+    if (evaluated > 0) {
+      const double rate = std::max(0.05, static_cast<double>(taken) / static_cast<double>(evaluated));
+      const double need = static_cast<double>(budget - static_cast<long>(accepted->size()));
+      size = std::clamp(static_cast<long>(1.2 * need / rate) + 64, 256L, kBlock);
+    }
+    end = std::min(total, begin + size);
     block.assign(end - begin, Evaluated{});
-#pragma omp parallel for schedule(dynamic, 64)
-    for (long i = begin; i < end; ++i) {
-      Placement placement;
-      Evaluated& e = block[i - begin];
-      e.rejection = Place(PatchesOf(proposals[i], ctx.sites), ctx, ctx.max_offset, &placement);
-      if (e.rejection == CandidateRejection::kNone && rank) e.rank = Rank(placement.contacts, ctx);
+#pragma omp parallel
+    {
+      Placement placement;  // per thread, reused
+      std::vector<SurfacePatch> patches;
+#pragma omp for schedule(dynamic, 32)
+      for (long i = begin; i < end; ++i) {
+        Evaluated& e = block[i - begin];
+        PatchesOf(proposals[i], ctx.sites, &patches);
+        e.rejection = Place(patches, ctx, ctx.max_offset, &placement);
+        if (e.rejection == CandidateRejection::kNone && rank) e.rank = Rank(placement.contacts, ctx);
+      }
     }
     stats->proposals += end - begin;
+    evaluated += end - begin;
     for (long i = begin; i < end; ++i) {
       const Evaluated& e = block[i - begin];
+      if (e.rejection == CandidateRejection::kNone) ++taken;
       if (e.rejection != CandidateRejection::kNone) {
         ++(*rejected)[ToString(e.rejection)];
         continue;
@@ -427,7 +448,14 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
   // keeps the first of any contact set that two families propose.
   auto interleave = [](const std::vector<std::vector<ContactSet>>& lists) {
     std::vector<ContactSet> mixed;
-    std::set<std::array<int, 5>> seen;
+    struct Hash {
+      std::size_t operator()(const std::array<int, 5>& a) const {
+        std::size_t h = 1469598103934665603ULL;
+        for (int v : a) h = (h ^ static_cast<std::size_t>(v + 1)) * 1099511628211ULL;
+        return h;
+      }
+    };
+    std::unordered_set<std::array<int, 5>, Hash> seen;
     std::size_t longest = 0;
     for (const auto& l : lists) longest = std::max(longest, l.size());
     for (std::size_t i = 0; i < longest; ++i)
