@@ -119,37 +119,47 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
   j["message"] = result.message;
   j["reference_point"] = Vec(result.reference_point);
   j["characteristic_length"] = result.characteristic_length;
-  json grasps = json::array();
-  for (std::size_t i = 0; i < result.grasps.size(); ++i) {
-    const planner::PlannedGrasp& g = result.grasps[i];
-    json o = AnalysisToJson(g.analysis);
-    o["rank"] = i + 1;
-    o["family"] = planner::ToString(g.family);
-    o["ranking_value"] = Finite(g.ranking_value);
-    o["contacts"] = ContactsToJson(g.contacts);
-    json centres = json::array(), approach = json::array(), normal_forces = json::array();
-    for (std::size_t k = 0; k < g.contacts.size(); ++k) {
-      centres.push_back(Vec(g.fingertip_centers[k]));
-      approach.push_back(Vec(g.approach[k]));
-      normal_forces.push_back(stability::NormalForce(g.contacts[k]));
+  auto grasps_to_json = [&](const std::vector<planner::PlannedGrasp>& list) {
+    json grasps = json::array();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const planner::PlannedGrasp& g = list[i];
+      json o = AnalysisToJson(g.analysis);
+      o["rank"] = i + 1;
+      o["family"] = planner::ToString(g.family);
+      o["ranking_value"] = Finite(g.ranking_value);
+      o["ferrari_canny_epsilon"] = g.ferrari_canny ? json(*g.ferrari_canny) : json(nullptr);
+      o["contacts"] = ContactsToJson(g.contacts);
+      json centres = json::array(), approach = json::array(), normal_forces = json::array();
+      for (std::size_t k = 0; k < g.contacts.size(); ++k) {
+        centres.push_back(Vec(g.fingertip_centers[k]));
+        approach.push_back(Vec(g.approach[k]));
+        normal_forces.push_back(stability::NormalForce(g.contacts[k]));
+      }
+      o["fingertip_centers"] = centres;
+      o["approach_directions"] = approach;
+      o["normal_forces"] = normal_forces;
+      o["normal_tilt_deg"] = g.tilt_deg;
+      o["site_indices"] = g.sites;
+      grasps.push_back(o);
     }
-    o["fingertip_centers"] = centres;
-    o["approach_directions"] = approach;
-    o["normal_forces"] = normal_forces;
-    o["normal_tilt_deg"] = g.tilt_deg;
-    o["site_indices"] = g.sites;
-    grasps.push_back(o);
-  }
-  j["grasps"] = grasps;
+    return grasps;
+  };
+  j["grasps"] = grasps_to_json(result.grasps);
+  j["frictional_grasps"] = grasps_to_json(result.frictional_grasps);
   const planner::GraspPlanStats& s = result.stats;
   json sites_rejected = json::object(), rejected = json::object(), seconds = json::object();
+  json frictional_rejected = json::object();
+  for (const auto& [k, v] : s.frictional_candidates_rejected) frictional_rejected[k] = v;
   for (const auto& [k, v] : s.sites_rejected) sites_rejected[k] = v;
   for (const auto& [k, v] : s.candidates_rejected) rejected[k] = v;
   for (const auto& [k, v] : s.seconds) seconds[k] = v;
   j["stats"] = {{"sites_sampled", s.sites_sampled},   {"sites_usable", s.sites_usable},
                 {"sites_rejected", sites_rejected},   {"proposals", s.proposals},
                 {"candidates_rejected", rejected},    {"candidates_ranked", s.candidates_ranked},
-                {"candidates_stable", s.candidates_stable}, {"budget_reached", s.budget_reached},
+                {"candidates_stable", s.candidates_stable},
+                {"frictional_candidates_ranked", s.frictional_candidates_ranked},
+                {"frictional_candidates_stable", s.frictional_candidates_stable},
+                {"frictional_candidates_rejected", frictional_rejected}, {"budget_reached", s.budget_reached},
                 {"time_limit_reached", s.time_limit_reached}, {"seconds", seconds}};
   return j;
 }
@@ -179,6 +189,45 @@ std::string PlanToCsv(const planner::GraspPlanResult& result) {
   return out.str();
 }
 
+namespace {
+
+std::string Fixed(double x) {
+  std::ostringstream o;
+  if (std::isfinite(x)) o << std::fixed << std::setprecision(3) << x;
+  else o << "-inf";
+  return o.str();
+}
+
+void FormatRows(std::ostringstream& out, const std::vector<planner::PlannedGrasp>& grasps, int rows, bool frictional) {
+  out << std::left << std::setw(5) << "rank" << std::setw(17) << "family" << std::right << std::setw(14)
+      << (frictional ? "H^r lambda N/m" : "lambda_min N/m") << std::setw(14) << (frictional ? "H^s lambda" : "H^r lambda")
+      << std::setw(12) << "best grip N" << std::setw(10) << "FC eps" << "  verdict\n";
+  for (int i = 0; i < rows && i < static_cast<int>(grasps.size()); ++i) {
+    const planner::PlannedGrasp& g = grasps[i];
+    const stability::GraspAnalysis& a = g.analysis;
+    const stability::ModelAnalysis& ranked = frictional ? a.frictional : a.frictionless;
+    const stability::ModelAnalysis& other = frictional ? a.frictionless : a.frictional;
+    std::string grip = "-";
+    if (ranked.grip.optimal_scale) {
+      grip = ranked.grip.optimum_location == stability::OptimumLocation::kVanishingForce
+                 ? std::string("->0")  // stiffest as the force vanishes
+                 : Fixed(*ranked.grip.optimal_scale * a.grip_force);
+    }
+    const std::string other_value = other.defined ? Fixed(other.ranking_value) : std::string("undefined");
+    out << std::left << std::setw(5) << i + 1 << std::setw(17) << planner::ToString(g.family) << std::right
+        << std::setw(14) << Fixed(g.ranking_value) << std::setw(14) << other_value << std::setw(12) << grip
+        << std::setw(10) << (g.ferrari_canny ? Fixed(*g.ferrari_canny) : std::string("-")) << "  ";
+    if (a.spin_mode && a.verdict_excluding_spin) {
+      out << stability::ToString(*a.verdict_excluding_spin) << " (two fingers: apart from the spin about their line)";
+    } else {
+      out << stability::ToString(a.verdict);
+    }
+    out << "\n";
+  }
+}
+
+}  // namespace
+
 std::string FormatPlanTable(const planner::GraspPlanResult& result, int rows) {
   std::ostringstream out;
   const planner::GraspPlanStats& s = result.stats;
@@ -189,24 +238,11 @@ std::string FormatPlanTable(const planner::GraspPlanResult& result, int rows) {
   out << "contact sites: " << s.sites_usable << " usable of " << s.sites_sampled << "; contact sets proposed: "
       << s.proposals << "; equilibrium candidates ranked: " << s.candidates_ranked << " (" << s.candidates_stable
       << " frictionless-stable)\n\n";
-  out << std::left << std::setw(5) << "rank" << std::setw(17) << "family" << std::right << std::setw(14)
-      << "lambda_min N/m" << std::setw(14) << "H^r lambda" << std::setw(12) << "best grip N" << "  verdict\n";
-  for (int i = 0; i < rows && i < static_cast<int>(result.grasps.size()); ++i) {
-    const planner::PlannedGrasp& g = result.grasps[i];
-    const stability::GraspAnalysis& a = g.analysis;
-    auto fixed = [](double x) {
-      std::ostringstream o;
-      if (std::isfinite(x)) o << std::fixed << std::setprecision(3) << x;
-      else o << "-inf";
-      return o.str();
-    };
-    std::string grip = "-";
-    if (a.frictionless.grip.optimal_scale) grip = fixed(*a.frictionless.grip.optimal_scale * a.grip_force);
-    out << std::left << std::setw(5) << i + 1 << std::setw(17) << planner::ToString(g.family) << std::right
-        << std::setw(14) << fixed(g.ranking_value) << std::setw(14) << fixed(a.frictional.ranking_value)
-        << std::setw(12) << grip << "  " << stability::ToString(a.verdict);
-    if (a.spin_mode) out << " (two fingers: spin about their line excluded)";
-    out << "\n";
+  FormatRows(out, result.grasps, rows, false);
+  if (!result.frictional_grasps.empty() || s.frictional_candidates_ranked > 0) {
+    out << "\nfrictional grasps (forces inside the friction cones, ranked by H^r): "
+        << s.frictional_candidates_ranked << " ranked (" << s.frictional_candidates_stable << " H^r-stable)\n";
+    FormatRows(out, result.frictional_grasps, rows, true);
   }
   return out.str();
 }

@@ -69,8 +69,9 @@ std::optional<BalancedForces> BalanceForces(const std::vector<Eigen::Vector3d>& 
   BalancedForces out;
   out.f_C.resize(n);
   out.tilt.resize(n);
+  // The grip force is the mean normal force: the mean of the parts along the normals.
   double total = 0;
-  for (int i = 0; i < n; ++i) total += f[i].norm();
+  for (int i = 0; i < n; ++i) total += -f[i].dot(nhat_C[i]);
   if (!std::isfinite(total) || total <= 0) return std::nullopt;
   const double scale = n * grip_force / total;
   for (int i = 0; i < n; ++i) {

@@ -35,7 +35,7 @@ inline constexpr int kMaxBalancedContacts = 5;
 ///  2. The forces f_i = -φ_i n_i are projected onto the equilibrium subspace (the null
 ///     space of the 6×3n grasp map): the smallest change of the forces, nearly all
 ///     tangential, that makes the equilibrium exact. Then the forces are rescaled so the
-///     mean normal force is grip_force.
+///     mean of their parts along the given normals is grip_force.
 /// @param p_OC, nhat_C  2 ≤ n ≤ kMaxBalancedContacts contact points (m) and unit outward
 ///   normals, in O.
 /// @param L  characteristic length (m) > 0 that weighs moments against forces in step 1.

@@ -23,6 +23,7 @@
 #include "planner/contact_sites.h"
 #include "planner/force_balance.h"
 #include "planner/surface_refinement.h"
+#include "stability/grasp_quality.h"
 #include "stability/grasp_stiffness.h"
 #include "stability/modal_analysis.h"
 
@@ -89,11 +90,12 @@ class ThreadScope {
 };
 
 /// Why a proposed set is not a candidate; kNone when it is.
-enum class CandidateRejection { kNone, kNoEquilibrium, kSpan, kSpacing, kFingersCollide };
+enum class CandidateRejection { kNone, kNoEquilibrium, kOutsideFrictionCones, kSpan, kSpacing, kFingersCollide };
 const char* ToString(CandidateRejection r) {
   switch (r) {
     case CandidateRejection::kNone: return "none";
     case CandidateRejection::kNoEquilibrium: return "no_equilibrium_within_tilt";
+    case CandidateRejection::kOutsideFrictionCones: return "outside_friction_cones";
     case CandidateRejection::kSpan: return "hand_span_exceeded";
     case CandidateRejection::kSpacing: return "fingertips_too_close";
     case CandidateRejection::kFingersCollide: return "fingers_collide";
@@ -115,8 +117,20 @@ struct Context {
   double L;
   double max_tilt;  // rad
   double max_offset;  // m: how far refinement may slide a contact from its site
+  std::optional<double> mu;  // friction coefficient, for frictional candidates
   double min_force_share;
 };
+
+/// The hand's span, spacing and finger-finger clearance for a placement.
+CandidateRejection FitFingers(const Context& ctx, const Placement* placement) {
+  switch (CheckFingers(placement->centres, placement->approach, ctx.hand)) {
+    case FingerConflict::kFits: return CandidateRejection::kNone;
+    case FingerConflict::kSpanExceeded: return CandidateRejection::kSpan;
+    case FingerConflict::kTooClose: return CandidateRejection::kSpacing;
+    case FingerConflict::kFingersCollide: return CandidateRejection::kFingersCollide;
+  }
+  return CandidateRejection::kNone;
+}
 
 /// The surface patches of a set's sites, into `patches` (reused, so the hot loop does
 /// not allocate).
@@ -155,11 +169,15 @@ CandidateRejection Place(const std::vector<SurfacePatch>& patches, const Context
   out->approach.resize(n_contacts);
   out->tilt = balanced->tilt;
   const double kappa_f = ctx.hand.fingertip_curvature();
+  // The normals turn onto the forces, so each normal force is the force's size: rescale
+  // to make their mean the grip force.
+  double mean_size = 0;
+  for (const Eigen::Vector3d& f : balanced->f_C) mean_size += f.norm() / n_contacts;
   for (int i = 0; i < n_contacts; ++i) {
     const SurfacePatch& patch = patches[i];
     stability::Contact& c = out->contacts[i];
     c.p_OC = p[i];
-    c.f_C = balanced->f_C[i];
+    c.f_C = (ctx.hand.grip_force / mean_size) * balanced->f_C[i];
     c.nhat_C = -c.f_C.normalized();  // the normal the balanced force presses along
     c.d1_C = (patch.d1_C - patch.d1_C.dot(c.nhat_C) * c.nhat_C).normalized();
     c.kappa1 = patch.kappa1;
@@ -169,13 +187,40 @@ CandidateRejection Place(const std::vector<SurfacePatch>& patches, const Context
     out->centres[i] = c.p_OC + ctx.hand.tip_radius * c.nhat_C;
     out->approach[i] = c.nhat_C;
   }
-  switch (CheckFingers(out->centres, out->approach, ctx.hand)) {
-    case FingerConflict::kFits: return CandidateRejection::kNone;
-    case FingerConflict::kSpanExceeded: return CandidateRejection::kSpan;
-    case FingerConflict::kTooClose: return CandidateRejection::kSpacing;
-    case FingerConflict::kFingersCollide: return CandidateRejection::kFingersCollide;
+  return FitFingers(ctx, out);
+}
+
+/// Frictional candidates: the contacts stay on their sites with the surface's own normals,
+/// and the balanced forces must lie inside the friction cones (|f_t| ≤ μ f_n).
+CandidateRejection PlaceInCones(const std::vector<SurfacePatch>& patches, const Context& ctx, Placement* out) {
+  const int n_contacts = static_cast<int>(patches.size());
+  std::vector<Eigen::Vector3d> p(n_contacts), n(n_contacts);
+  for (int i = 0; i < n_contacts; ++i) {
+    p[i] = patches[i].p_OC;
+    n[i] = patches[i].nhat_C;
   }
-  return CandidateRejection::kNone;
+  const std::optional<BalancedForces> balanced =
+      BalanceForces(p, n, ctx.p_ref, ctx.L, ctx.hand.grip_force, ctx.min_force_share);
+  if (!balanced) return CandidateRejection::kNoEquilibrium;
+  if (std::tan(balanced->max_tilt) > *ctx.mu) return CandidateRejection::kOutsideFrictionCones;
+  out->contacts.resize(n_contacts);
+  out->centres.resize(n_contacts);
+  out->approach.resize(n_contacts);
+  out->tilt = balanced->tilt;
+  for (int i = 0; i < n_contacts; ++i) {
+    stability::Contact& c = out->contacts[i];
+    c.p_OC = p[i];
+    c.nhat_C = n[i];
+    c.d1_C = patches[i].d1_C;
+    c.kappa1 = patches[i].kappa1;
+    c.kappa2 = patches[i].kappa2;
+    c.kappa_f = ctx.hand.fingertip_curvature();
+    c.k_C = ctx.hand.stiffness;
+    c.f_C = balanced->f_C[i];
+    out->centres[i] = c.p_OC + ctx.hand.tip_radius * c.nhat_C;
+    out->approach[i] = c.nhat_C;
+  }
+  return FitFingers(ctx, out);
 }
 
 /// A ranked candidate made exact for reporting: its contacts slid up to ctx.max_offset on
@@ -206,10 +251,25 @@ struct Ranked {
   bool stable{false};
 };
 
-/// The ranking key: λ_min(H^s_L) on the ranked modes, -∞ when Eq. 21 fails somewhere.
-Ranked Rank(const std::vector<stability::Contact>& contacts, const Context& ctx) {
-  const stability::ForceScaledStiffness Hs = stability::MakeFrictionlessStiffness(contacts, ctx.p_ref);
+/// Which stiffness model a list of candidates is in equilibrium for and ranked by.
+enum class Model {
+  kFrictionless,  ///< normal forces; ranked by λ_min(H^s_L) (Eqs. 16–20)
+  kFrictional,    ///< forces inside the friction cones; ranked by λ_min(H^r_L) (Eq. 23)
+};
+
+/// The ranking key: λ_min(H_L) on the ranked modes; for H^s, -∞ when Eq. 21 fails
+/// somewhere (the fingertip slides away).
+Ranked Rank(const std::vector<stability::Contact>& contacts, const Context& ctx, Model model) {
   Ranked r;
+  if (model == Model::kFrictional) {
+    const std::optional<stability::Vector6d> spin = stability::FindSpinMode(contacts, ctx.p_ref, ctx.L);
+    const stability::RankingValue v =
+        stability::CalcRankingValue(stability::CalcRollingStiffness(contacts, ctx.p_ref), ctx.L, spin);
+    r.value = v.value;
+    r.stable = v.positive_definite;
+    return r;
+  }
+  const stability::ForceScaledStiffness Hs = stability::MakeFrictionlessStiffness(contacts, ctx.p_ref);
   if (!Hs.SlipConditionHolds(1.0)) return r;
   const std::optional<stability::Vector6d> spin = stability::FindSpinMode(contacts, ctx.p_ref, ctx.L);
   const stability::RankingValue v = stability::CalcRankingValue(Hs.At(1.0), ctx.L, spin);
@@ -228,7 +288,7 @@ struct Evaluated {
 /// accepted (taken in proposal order, so the result is independent of the thread count)
 /// or the deadline passes. Appends the accepted sets and their ranks.
 void EvaluateProposals(const std::vector<ContactSet>& proposals, const Context& ctx, long budget,
-                       const std::optional<Clock::time_point>& deadline, bool rank,
+                       const std::optional<Clock::time_point>& deadline, bool rank, Model model,
                        std::vector<ContactSet>* accepted, std::vector<Ranked>* ranks,
                        std::map<std::string, long>* rejected, GraspPlanStats* stats) {
   constexpr long kBlock = 4096;  // large enough that the barrier per block costs little
@@ -262,8 +322,9 @@ void EvaluateProposals(const std::vector<ContactSet>& proposals, const Context& 
       for (long i = begin; i < end; ++i) {
         Evaluated& e = block[i - begin];
         PatchesOf(proposals[i], ctx.sites, &patches);
-        e.rejection = Place(patches, ctx, ctx.max_offset, &placement);
-        if (e.rejection == CandidateRejection::kNone && rank) e.rank = Rank(placement.contacts, ctx);
+        e.rejection = model == Model::kFrictional ? PlaceInCones(patches, ctx, &placement)
+                                                  : Place(patches, ctx, ctx.max_offset, &placement);
+        if (e.rejection == CandidateRejection::kNone && rank) e.rank = Rank(placement.contacts, ctx, model);
       }
     }
     stats->proposals += end - begin;
@@ -420,16 +481,13 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
   stage("generate");
   t0 = Clock::now();
   const Context ctx{sites, hand, result.reference_point, result.characteristic_length, max_tilt,
-                    MaxOffset(spacing), request.min_force_share};
+                    MaxOffset(spacing), hand.friction, request.min_force_share};
   const NormalLineGrid lines(sites, VoxelSize(spacing, max_tilt, result.characteristic_length));
   ProposalOptions options;
   options.fingers = hand.fingers;
   options.proposal_tilt = ProposalTilt(max_tilt);
   options.seed = request.seed;
   options.max_proposals = std::max<long>(4L * request.max_candidates, 20000);
-  std::map<std::string, long> rejected;
-  std::vector<ContactSet> accepted;
-  std::vector<Ranked> ranks;
   const long budget = request.max_candidates;
   // Balanced sub-sets that sums are built from (not ranked themselves).
   auto balanced_subsets = [&](int size) {
@@ -440,7 +498,7 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
     std::vector<Ranked> unused;
     std::map<std::string, long> sub_rejected;
     GraspPlanStats sub_stats;
-    EvaluateProposals(ProposeConcurrentSets(sites, lines, hand, sub), ctx, sub.max_proposals, deadline, false,
+    EvaluateProposals(ProposeConcurrentSets(sites, lines, hand, sub), ctx, sub.max_proposals, deadline, false, Model::kFrictionless,
                       &found, &unused, &sub_rejected, &sub_stats);
     return found;
   };
@@ -471,77 +529,116 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
     if (hand.fingers == 5) families.push_back(CombineSets(sites, pairs, balanced_subsets(3), hand, options));
   }
   const std::vector<ContactSet> proposals = interleave(families);
+
+  // Frictional candidates: with μ, sets whose forces balance inside the friction cones on
+  // the sites as they are (no sliding, the surface's own normals), proposed more loosely.
+  std::vector<ContactSet> frictional_proposals;
+  if (hand.friction && *hand.friction > 0) {
+    ProposalOptions loose = options;
+    loose.proposal_tilt = std::max(options.proposal_tilt, std::atan(*hand.friction));
+    loose.seed = request.seed + 17;
+    frictional_proposals = interleave({ProposeConcurrentSets(sites, lines, hand, loose), proposals});
+  }
   stats.seconds.emplace_back("generate", SecondsSince(t0));
 
-  // Stage 4: balance, fit and rank, in parallel.
-  stage("rank");
-  t0 = Clock::now();
-  EvaluateProposals(proposals, ctx, budget, deadline, true, &accepted, &ranks, &rejected, &stats);
-  stats.candidates_ranked = static_cast<long>(accepted.size());
-  std::vector<long> order(accepted.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<long>(i);
-  // Best first; ties by the contact sites' indices, so the order is total and fixed.
-  std::sort(order.begin(), order.end(), [&](long a, long b) {
-    if (ranks[a].value != ranks[b].value) return ranks[a].value > ranks[b].value;
-    return accepted[a] < accepted[b];
-  });
-  for (const Ranked& r : ranks) stats.candidates_stable += r.stable ? 1 : 0;
-  stats.seconds.emplace_back("rank", SecondsSince(t0));
-
-  // Stage 5: the full analysis of the best, re-checked as placed.
-  stage("analyse");
-  t0 = Clock::now();
   stability::GraspAnalysisOptions analysis_options;
   analysis_options.characteristic_length = result.characteristic_length;
-  // In order of rank, in parallel batches: polish, re-check as placed, analyse fully; the
-  // first top_k that pass, in rank order (independent of the thread count).
-  struct Finished {
-    std::optional<std::string> rejection;
-    PlannedGrasp grasp;
-  };
-  const std::size_t batch = static_cast<std::size_t>(request.top_k + 2);
-  for (std::size_t begin = 0; begin < order.size() && static_cast<int>(result.grasps.size()) < request.top_k;
-       begin += batch) {
-    const std::size_t end = std::min(order.size(), begin + batch);
-    std::vector<Finished> done(end - begin);
+  // Stage 4 (rank: balance, fit and rank in parallel) and stage 5 (analyse: the best,
+  // re-checked as placed and fully analysed) for one model.
+  auto rank_and_report = [&](Model model, const std::vector<ContactSet>& candidates, std::vector<PlannedGrasp>* grasps,
+                             long* ranked, long* stable, std::map<std::string, long>* rejections) {
+    Clock::time_point t = Clock::now();
+    std::vector<ContactSet> accepted;
+    std::vector<Ranked> ranks;
+    EvaluateProposals(candidates, ctx, budget, deadline, true, model, &accepted, &ranks, rejections, &stats);
+    *ranked = static_cast<long>(accepted.size());
+    std::vector<long> order(accepted.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<long>(i);
+    // Best first; ties by the contact sites' indices, so the order is total and fixed.
+    std::sort(order.begin(), order.end(), [&](long a, long b) {
+      if (ranks[a].value != ranks[b].value) return ranks[a].value > ranks[b].value;
+      return accepted[a] < accepted[b];
+    });
+    for (const Ranked& r : ranks) *stable += r.stable ? 1 : 0;
+    const std::string suffix = model == Model::kFrictional ? "_frictional" : "";
+    stats.seconds.emplace_back("rank" + suffix, SecondsSince(t));
+
+    stage(("analyse" + suffix).c_str());
+    t = Clock::now();
+    // In order of rank, in parallel batches: place exactly, re-check as placed, analyse
+    // fully; the first top_k that pass, in rank order (independent of the thread count).
+    struct Finished {
+      std::optional<std::string> rejection;
+      PlannedGrasp grasp;
+    };
+    const std::size_t batch = static_cast<std::size_t>(request.top_k + 2);
+    for (std::size_t begin = 0; begin < order.size() && static_cast<int>(grasps->size()) < request.top_k;
+         begin += batch) {
+      const std::size_t end = std::min(order.size(), begin + batch);
+      std::vector<Finished> done(end - begin);
 #pragma omp parallel for schedule(dynamic, 1)
-    for (std::size_t k = begin; k < end; ++k) {
-      const long index = order[k];
-      Finished& f = done[k - begin];
-      Placement placement;
-      f.rejection = Polish(accepted[index], ctx, query, curvature, &placement);
-      if (!f.rejection) f.rejection = FinalClearance(placement, clearance, hand, request.penetration_tolerance);
-      if (f.rejection) continue;
-      PlannedGrasp& g = f.grasp;
-      g.contacts = placement.contacts;
-      g.sites.assign(accepted[index].site.begin(), accepted[index].site.begin() + accepted[index].size);
-      g.fingertip_centers = placement.centres;
-      g.approach = placement.approach;
-      for (double t : placement.tilt) g.tilt_deg.push_back(t * 180.0 / M_PI);
-      g.family = accepted[index].family;
-      g.analysis = stability::AnalyzeGrasp(g.contacts, result.reference_point, analysis_options);
-      g.ranking_value = g.analysis.frictionless.ranking_value;
-    }
-    for (Finished& f : done) {
-      if (static_cast<int>(result.grasps.size()) >= request.top_k) break;
-      if (f.rejection) {
-        ++rejected[*f.rejection];
-      } else {
-        result.grasps.push_back(std::move(f.grasp));
+      for (std::size_t k = begin; k < end; ++k) {
+        const long index = order[k];
+        Finished& f = done[k - begin];
+        Placement placement;
+        if (model == Model::kFrictional) {
+          // The sites lie on the mesh with their own normals: nothing to polish.
+          if (PlaceInCones(PatchesOf(accepted[index], sites), ctx, &placement) != CandidateRejection::kNone)
+            f.rejection = "final_outside_friction_cones";
+        } else {
+          f.rejection = Polish(accepted[index], ctx, query, curvature, &placement);
+        }
+        if (!f.rejection) f.rejection = FinalClearance(placement, clearance, hand, request.penetration_tolerance);
+        if (f.rejection) continue;
+        PlannedGrasp& g = f.grasp;
+        g.contacts = placement.contacts;
+        g.sites.assign(accepted[index].site.begin(), accepted[index].site.begin() + accepted[index].size);
+        g.fingertip_centers = placement.centres;
+        g.approach = placement.approach;
+        for (double tilt : placement.tilt) g.tilt_deg.push_back(tilt * 180.0 / M_PI);
+        g.family = accepted[index].family;
+        g.analysis = stability::AnalyzeGrasp(g.contacts, result.reference_point, analysis_options);
+        g.ranking_value = model == Model::kFrictional ? g.analysis.frictional.ranking_value
+                                                      : g.analysis.frictionless.ranking_value;
+        if (hand.friction)
+          g.ferrari_canny = stability::CalcFerrariCanny(g.contacts, result.reference_point, *hand.friction,
+                                                        result.characteristic_length)
+                                .epsilon;
+      }
+      for (Finished& f : done) {
+        if (static_cast<int>(grasps->size()) >= request.top_k) break;
+        if (f.rejection) {
+          ++(*rejections)[*f.rejection];
+        } else {
+          grasps->push_back(std::move(f.grasp));
+        }
       }
     }
+    // Polishing moves the contacts by the fit's distance from the mesh (well under a
+    // millimetre), so the final values may differ slightly from the ranked ones: re-sort.
+    std::stable_sort(grasps->begin(), grasps->end(), [](const PlannedGrasp& a, const PlannedGrasp& b) {
+      if (a.ranking_value != b.ranking_value) return a.ranking_value > b.ranking_value;
+      return a.sites < b.sites;
+    });
+    stats.seconds.emplace_back("analyse" + suffix, SecondsSince(t));
+  };
+
+  stage("rank");
+  std::map<std::string, long> rejected;
+  rank_and_report(Model::kFrictionless, proposals, &result.grasps, &stats.candidates_ranked, &stats.candidates_stable,
+                  &rejected);
+  if (!frictional_proposals.empty()) {
+    stage("rank_frictional");
+    std::map<std::string, long> frictional_rejected;
+    rank_and_report(Model::kFrictional, frictional_proposals, &result.frictional_grasps,
+                    &stats.frictional_candidates_ranked, &stats.frictional_candidates_stable, &frictional_rejected);
+    for (const auto& [reason, count] : frictional_rejected)
+      stats.frictional_candidates_rejected.emplace_back(reason, count);
   }
-  // Projection onto the mesh moves the contacts by the fit's distance from it (well under
-  // a millimetre), so the final values may differ slightly from the ranked ones: re-sort.
-  std::stable_sort(result.grasps.begin(), result.grasps.end(), [](const PlannedGrasp& a, const PlannedGrasp& b) {
-    if (a.ranking_value != b.ranking_value) return a.ranking_value > b.ranking_value;
-    return a.sites < b.sites;
-  });
   for (const auto& [reason, count] : rejected) stats.candidates_rejected.emplace_back(reason, count);
-  stats.seconds.emplace_back("analyse", SecondsSince(t0));
   stats.seconds.emplace_back("total", SecondsSince(t_start));
 
-  if (result.grasps.empty()) {
+  if (result.grasps.empty() && result.frictional_grasps.empty()) {
     result.status = GraspPlanStatus::kNoGrasp;
     std::ostringstream msg;
     msg << "no equilibrium grasp found";
@@ -552,6 +649,8 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
   } else {
     result.status = GraspPlanStatus::kSuccess;
     if (stats.time_limit_reached) result.message = "time limit reached: ranked the candidates found so far";
+    if (result.grasps.empty())
+      result.message = "no frictionless equilibrium grasp found; frictional grasps (inside the friction cones) only";
   }
   return result;
 }

@@ -14,6 +14,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -82,7 +83,12 @@ struct PlannedGrasp {
   std::vector<Eigen::Vector3d> approach;           ///< unit link direction (= nhat_C).
   std::vector<double> tilt_deg;  ///< normal turned from the fitted normal (deg).
   CandidateFamily family{CandidateFamily::kConcurrent};
-  double ranking_value{0};  ///< λ_min(H^s_L) on the ranked modes (N/m); the sort key.
+  /// The sort key (N/m): λ_min(H^s_L) on the ranked modes for frictionless grasps,
+  /// λ_min(H^r_L) for frictional ones.
+  double ranking_value{0};
+  /// With a friction coefficient: the Ferrari–Canny ε of the contacts
+  /// (stability::CalcFerrariCanny(), 4-sided friction pyramids, torques over L).
+  std::optional<double> ferrari_canny;
   stability::GraspAnalysis analysis;  ///< the full analysis about the reference point.
 };
 
@@ -95,17 +101,24 @@ struct GraspPlanStats {
   std::vector<std::pair<std::string, long>> candidates_rejected;  ///< by reason.
   long candidates_ranked{0};       ///< balanced, collision-free: ranked.
   long candidates_stable{0};       ///< of those, H^s ≻ 0 on the ranked modes and Eq. 21 holds.
+  /// With friction: candidates whose forces balance inside the friction cones, ranked by H^r.
+  long frictional_candidates_ranked{0};
+  long frictional_candidates_stable{0};  ///< of those, H^r ≻ 0 on the ranked modes.
+  std::vector<std::pair<std::string, long>> frictional_candidates_rejected;
   bool time_limit_reached{false};
   bool budget_reached{false};
-  /// Seconds per stage: prepare (orient, BVH, curvature tools), sites, generate, rank,
-  /// analyse, total.
+  /// Seconds per stage: prepare (orient, BVH, curvature tools, sampling), sites, generate,
+  /// rank, analyse, with friction rank_frictional and analyse_frictional, and total.
   std::vector<std::pair<std::string, double>> seconds;
 };
 
 struct GraspPlanResult {
   GraspPlanStatus status{GraspPlanStatus::kNoGrasp};
   std::string message;  ///< why, when not kSuccess; notes otherwise.
-  std::vector<PlannedGrasp> grasps;  ///< best first.
+  std::vector<PlannedGrasp> grasps;  ///< frictionless equilibrium, best first by H^s.
+  /// With hand.friction > 0: contacts on the sites with their own normals and forces
+  /// inside the friction cones (tangential parts, so H^s is undefined), best first by H^r.
+  std::vector<PlannedGrasp> frictional_grasps;
   /// Of the mesh planned on: oriented, and split flat first if its mean edge exceeded the
   /// fingertip radius (then `triangles` exceeds the input's; see PlanGrasps()).
   geometry::MeshReport mesh_report;

@@ -41,8 +41,9 @@ struct HandModel {
   double max_span{0.25};
   /// Smallest distance between two fingertip centres (m), ≥ 2 tip_radius.
   double min_spacing{0.022};
-  /// Coulomb friction coefficient μ ≥ 0, when the contacts have friction. It sets the
-  /// friction cones reported beside H^r; without it only the models are reported.
+  /// Coulomb friction coefficient μ ≥ 0, when the contacts have friction: the planner then
+  /// also returns frictional grasps (forces inside the friction cones, ranked by H^r) and
+  /// the Ferrari–Canny ε of every grasp.
   std::optional<double> friction;
   std::optional<TablePlane> table;
 

@@ -5,7 +5,8 @@ add_library(grasp_stability
   grasp_stiffness.cc
   modal_analysis.cc
   grip_force.cc
-  grasp_analysis.cc)
+  grasp_analysis.cc
+  grasp_quality.cc)
 add_library(grasp::stability ALIAS grasp_stability)
 target_include_directories(grasp_stability PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 set_target_properties(grasp_stability PROPERTIES EXPORT_NAME stability)

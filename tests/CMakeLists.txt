@@ -17,6 +17,7 @@ grasp_add_test(grip_force_test stability/grip_force_test.cc)
 grasp_add_test(modal_analysis_test stability/modal_analysis_test.cc)
 grasp_add_test(grasp_analysis_test stability/grasp_analysis_test.cc)
 grasp_add_test(contact_test stability/contact_test.cc)
+grasp_add_test(grasp_quality_test stability/grasp_quality_test.cc)
 grasp_add_test(grasp_json_test apps/grasp_json_test.cc)
 target_compile_definitions(grasp_json_test PRIVATE GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -42,6 +42,26 @@ for k in 0 4; do
   fi
 done
 
+# With friction: frictional grasps (forces inside the cones) with the Ferrari-Canny eps, and
+# a frictional grasp fed back gives the same H^r.
+if [ "$(run "$mesh" --friction 0.5 --top 3 --candidates 2000 -o "$tmp/fr.json")" -eq 0 ] \
+   && grep -q "frictional grasps" "$tmp/out" \
+   && jq -e '(.frictional_grasps | length) == 3 and .hand.friction == 0.5
+             and ([.frictional_grasps[] | .frictionless.defined] | all | not)
+             and ([.grasps[], .frictional_grasps[] | .ferrari_canny_epsilon >= 0] | all)
+             and .stats.frictional_candidates_ranked > 0' "$tmp/fr.json" >/dev/null; then
+  jq '.frictional_grasps[0] | {reference_point, characteristic_length, contacts}' "$tmp/fr.json" >"$tmp/gf.json"
+  if "$stability" --json "$tmp/gf.json" >"$tmp/sf.json" 2>"$tmp/err" \
+     && jq -e --slurpfile s "$tmp/sf.json" '.frictional_grasps[0].frictional.hessian == $s[0].frictional.hessian
+        and .frictional_grasps[0].ranking_value == $s[0].frictional.ranking_value' "$tmp/fr.json" >/dev/null; then
+    ok
+  else
+    fail "frictional grasp fed back: $(cat "$tmp/err")"
+  fi
+else
+  fail "friction: $(cat "$tmp/err")"
+fi
+
 # Byte-identical for 1 and 2 threads and across runs, apart from the timings.
 strip() { jq 'del(.stats.seconds)' "$1"; }
 run "$mesh" --fingers 4 --top 5 --candidates 2000 --threads 1 -o "$tmp/t1.json" >/dev/null

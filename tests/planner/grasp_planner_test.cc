@@ -11,6 +11,7 @@
 #include "geometry/mesh_loader.h"
 #include "geometry/mesh_validation.h"
 #include "geometry/surface_query.h"
+#include "stability/grasp_quality.h"
 #include "tests/geometry/analytic_meshes.h"
 
 namespace grasp::planner {
@@ -41,15 +42,16 @@ Nearest BruteForceNearest(const TriangleMesh& mesh, const Vector3d& p) {
 
 /// Re-checks a plan's grasps against the (oriented) mesh by brute force.
 /// @param max_normal_angle_deg  reported normal against the nearest face's normal.
-void CheckPlanIndependently(const TriangleMesh& input, const HandModel& hand, const GraspPlanRequest& request,
-                            const GraspPlanResult& result, double max_normal_angle_deg) {
+void CheckGraspsIndependently(const TriangleMesh& input, const HandModel& hand, const GraspPlanRequest& request,
+                              const GraspPlanResult& result, const std::vector<PlannedGrasp>& grasps,
+                              double max_normal_angle_deg, bool frictional) {
   TriangleMesh mesh = input;
   geometry::OrientAndValidate(&mesh);
   const double r = hand.tip_radius;
   double previous = std::numeric_limits<double>::infinity();
-  for (std::size_t g = 0; g < result.grasps.size(); ++g) {
+  for (std::size_t g = 0; g < grasps.size(); ++g) {
     SCOPED_TRACE("grasp " + std::to_string(g));
-    const PlannedGrasp& grasp = result.grasps[g];
+    const PlannedGrasp& grasp = grasps[g];
     ASSERT_EQ(static_cast<int>(grasp.contacts.size()), hand.fingers);
     // Sorted, best first.
     EXPECT_LE(grasp.ranking_value, previous);
@@ -64,10 +66,14 @@ void CheckPlanIndependently(const TriangleMesh& input, const HandModel& hand, co
       EXPECT_LT(nearest.distance, 1e-9);
       EXPECT_NEAR(c.nhat_C.norm(), 1.0, 1e-12);
       EXPECT_GT(c.nhat_C.dot(nearest.face_normal), std::cos(max_normal_angle_deg * M_PI / 180));
-      // Frictionless: the finger presses along the normal.
+      // Frictionless: the finger presses along the normal; frictional: inside the cone.
       const double fn = -c.f_C.dot(c.nhat_C);
       EXPECT_GT(fn, 0);
-      EXPECT_LT(c.f_C.cross(c.nhat_C).norm(), 1e-12 * c.f_C.norm());
+      if (frictional) {
+        EXPECT_LE(c.f_C.cross(c.nhat_C).norm(), *hand.friction * fn * (1 + 1e-12));
+      } else {
+        EXPECT_LT(c.f_C.cross(c.nhat_C).norm(), 1e-12 * c.f_C.norm());
+      }
       normal_sum += fn;
       force += c.f_C;
       moment += (c.p_OC - result.reference_point).cross(c.f_C);
@@ -92,8 +98,15 @@ void CheckPlanIndependently(const TriangleMesh& input, const HandModel& hand, co
     EXPECT_LT(force.norm(), 1e-9 * normal_sum);
     EXPECT_LT(moment.norm(), 1e-9 * normal_sum * result.characteristic_length);
     EXPECT_TRUE(grasp.analysis.in_equilibrium);
-    EXPECT_EQ(grasp.ranking_value, grasp.analysis.frictionless.ranking_value);
+    EXPECT_EQ(grasp.ranking_value,
+              frictional ? grasp.analysis.frictional.ranking_value : grasp.analysis.frictionless.ranking_value);
   }
+}
+
+void CheckPlanIndependently(const TriangleMesh& input, const HandModel& hand, const GraspPlanRequest& request,
+                            const GraspPlanResult& result, double max_normal_angle_deg) {
+  CheckGraspsIndependently(input, hand, request, result, result.grasps, max_normal_angle_deg, false);
+  if (hand.friction) CheckGraspsIndependently(input, hand, request, result, result.frictional_grasps, max_normal_angle_deg, true);
 }
 
 TriangleMesh Scaled(TriangleMesh mesh, const Vector3d& axes) {
@@ -144,6 +157,30 @@ TEST(GraspPlannerTest, ThreeFingersOnAConvexEllipsoidNeedFriction) {
     with_friction += g.analysis.verdict == stability::Verdict::kStableWithFriction ? 1 : 0;
   }
   EXPECT_GT(with_friction, 0);
+}
+
+TEST(GraspPlannerTest, WithFrictionAlsoFindsGraspsInsideTheFrictionCones) {
+  // The same convex ellipsoid with μ = 0.5: contacts keep the surface's own normals and
+  // the forces tilt inside the cones; rolling with friction holds them, and three
+  // frictional fingers around an ellipsoid are in force closure (ε > 0).
+  const TriangleMesh ellipsoid = Scaled(geometry::testing::MakeCubeSphere(24), Vector3d(0.05, 0.035, 0.03));
+  HandModel hand;
+  hand.friction = 0.5;
+  GraspPlanRequest request;
+  request.top_k = 10;
+  const GraspPlanResult result = PlanGrasps(ellipsoid, hand, request);
+  ASSERT_TRUE(result.is_success()) << result.message;
+  ASSERT_EQ(result.frictional_grasps.size(), 10u);
+  CheckPlanIndependently(ellipsoid, hand, request, result, 6.0);
+  for (const PlannedGrasp& g : result.frictional_grasps) {
+    EXPECT_EQ(g.analysis.verdict, stability::Verdict::kStableWithFriction);
+    EXPECT_FALSE(g.analysis.frictionless.defined);  // tangential forces
+    ASSERT_TRUE(g.ferrari_canny.has_value());
+    EXPECT_GT(*g.ferrari_canny, 0);
+    EXPECT_EQ(*g.ferrari_canny,
+              stability::CalcFerrariCanny(g.contacts, result.reference_point, 0.5, result.characteristic_length).epsilon);
+  }
+  for (const PlannedGrasp& g : result.grasps) EXPECT_TRUE(g.ferrari_canny.has_value());
 }
 
 TEST(GraspPlannerTest, FindsFrictionlessStableGraspsInsideATorus) {
