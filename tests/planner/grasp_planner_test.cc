@@ -117,17 +117,28 @@ TriangleMesh Scaled(TriangleMesh mesh, const Vector3d& axes) {
   return mesh;
 }
 
+/// An ellipsoid with semi-axes 50, 35 and 30 mm (convex everywhere).
+TriangleMesh Ellipsoid(int n = 24) {
+  return Scaled(geometry::testing::MakeCubeSphere(n), Vector3d(0.05, 0.035, 0.03));
+}
+
+/// Plans with the default request but `top_k`, expects success, and re-checks every grasp
+/// independently (normals within 6° of the faces').
+GraspPlanResult PlanAndCheck(const TriangleMesh& mesh, const HandModel& hand, int top_k) {
+  GraspPlanRequest request;
+  request.top_k = top_k;
+  GraspPlanResult result = PlanGrasps(mesh, hand, request);
+  EXPECT_TRUE(result.is_success()) << result.message;
+  CheckPlanIndependently(mesh, hand, request, result, 6.0);
+  return result;
+}
+
 TEST(GraspPlannerTest, SphereGraspsHaveThreeFreeRotations) {
   // A sphere's surface is unchanged by any rotation about its centre, so the frictionless
   // stiffness has three zero rotational modes there, whatever the contacts.
   const TriangleMesh sphere = Scaled(geometry::testing::MakeCubeSphere(24), Vector3d::Constant(0.04));
-  HandModel hand;
-  GraspPlanRequest request;
-  request.top_k = 8;
-  const GraspPlanResult result = PlanGrasps(sphere, hand, request);
-  ASSERT_TRUE(result.is_success()) << result.message;
+  const GraspPlanResult result = PlanAndCheck(sphere, HandModel{}, 8);
   ASSERT_EQ(result.grasps.size(), 8u);
-  CheckPlanIndependently(sphere, hand, request, result, 6.0);
   for (const PlannedGrasp& g : result.grasps) {
     const stability::Vector6d lambda = g.analysis.frictionless.modes.scaled_eigenvalues;
     const double largest = lambda.cwiseAbs().maxCoeff();
@@ -144,13 +155,8 @@ TEST(GraspPlannerTest, ThreeFingersOnAConvexEllipsoidNeedFriction) {
   // Three convex fingertips on a convex object: the frictionless grasp is unstable (the
   // contacts' normals are coplanar, and nothing resists tilting out of that plane) but
   // rolling with friction can hold it.
-  const TriangleMesh ellipsoid = Scaled(geometry::testing::MakeCubeSphere(24), Vector3d(0.05, 0.035, 0.03));
-  HandModel hand;
-  GraspPlanRequest request;
-  request.top_k = 20;
-  const GraspPlanResult result = PlanGrasps(ellipsoid, hand, request);
-  ASSERT_TRUE(result.is_success()) << result.message;
-  CheckPlanIndependently(ellipsoid, hand, request, result, 6.0);
+  const GraspPlanResult result = PlanAndCheck(Ellipsoid(), HandModel{}, 20);
+  ASSERT_FALSE(result.grasps.empty());
   int with_friction = 0;
   for (const PlannedGrasp& g : result.grasps) {
     EXPECT_NE(g.analysis.verdict, stability::Verdict::kStableWithOrWithoutFriction);
@@ -163,15 +169,10 @@ TEST(GraspPlannerTest, WithFrictionAlsoFindsGraspsInsideTheFrictionCones) {
   // The same convex ellipsoid with μ = 0.5: contacts keep the surface's own normals and
   // the forces tilt inside the cones; rolling with friction holds them, and three
   // frictional fingers around an ellipsoid are in force closure (ε > 0).
-  const TriangleMesh ellipsoid = Scaled(geometry::testing::MakeCubeSphere(24), Vector3d(0.05, 0.035, 0.03));
   HandModel hand;
   hand.friction = 0.5;
-  GraspPlanRequest request;
-  request.top_k = 10;
-  const GraspPlanResult result = PlanGrasps(ellipsoid, hand, request);
-  ASSERT_TRUE(result.is_success()) << result.message;
+  const GraspPlanResult result = PlanAndCheck(Ellipsoid(), hand, 10);
   ASSERT_EQ(result.frictional_grasps.size(), 10u);
-  CheckPlanIndependently(ellipsoid, hand, request, result, 6.0);
   for (const PlannedGrasp& g : result.frictional_grasps) {
     EXPECT_EQ(g.analysis.verdict, stability::Verdict::kStableWithFriction);
     EXPECT_FALSE(g.analysis.frictionless.defined);  // tangential forces
@@ -186,14 +187,9 @@ TEST(GraspPlannerTest, WithFrictionAlsoFindsGraspsInsideTheFrictionCones) {
 TEST(GraspPlannerTest, FindsFrictionlessStableGraspsInsideATorus) {
   // The hole of a torus is concave around the axis: fingertips pressing outward on its
   // wall are held by the surface's own curvature, without friction.
-  const TriangleMesh torus = geometry::testing::MakeTorus(0.05, 0.025, 96, 48);
   HandModel hand;
   hand.link_length = 0;  // tips only: links along the normals would cross the hole
-  GraspPlanRequest request;
-  request.top_k = 10;
-  const GraspPlanResult result = PlanGrasps(torus, hand, request);
-  ASSERT_TRUE(result.is_success()) << result.message;
-  CheckPlanIndependently(torus, hand, request, result, 6.0);
+  const GraspPlanResult result = PlanAndCheck(geometry::testing::MakeTorus(0.05, 0.025, 96, 48), hand, 10);
   ASSERT_FALSE(result.grasps.empty());
   const PlannedGrasp& best = result.grasps.front();
   EXPECT_EQ(best.analysis.verdict, stability::Verdict::kStableWithOrWithoutFriction);
@@ -214,14 +210,10 @@ TEST(GraspPlannerTest, FindsFrictionlessStableGraspsInsideATorus) {
 }
 
 TEST(GraspPlannerTest, TwoFingerGraspsAreRankedWithoutTheSpin) {
-  const TriangleMesh ellipsoid = Scaled(geometry::testing::MakeCubeSphere(24), Vector3d(0.05, 0.035, 0.03));
   HandModel hand;
   hand.fingers = 2;
-  GraspPlanRequest request;
-  request.top_k = 5;
-  const GraspPlanResult result = PlanGrasps(ellipsoid, hand, request);
-  ASSERT_TRUE(result.is_success()) << result.message;
-  CheckPlanIndependently(ellipsoid, hand, request, result, 6.0);
+  const GraspPlanResult result = PlanAndCheck(Ellipsoid(), hand, 5);
+  ASSERT_FALSE(result.grasps.empty());
   for (const PlannedGrasp& g : result.grasps) {
     EXPECT_EQ(g.family, CandidateFamily::kAntipodal);
     EXPECT_TRUE(g.analysis.spin_mode.has_value());
@@ -230,7 +222,7 @@ TEST(GraspPlannerTest, TwoFingerGraspsAreRankedWithoutTheSpin) {
 }
 
 TEST(GraspPlannerTest, OutputDoesNotDependOnThreadsOrRun) {
-  const TriangleMesh ellipsoid = Scaled(geometry::testing::MakeCubeSphere(20), Vector3d(0.05, 0.035, 0.03));
+  const TriangleMesh ellipsoid = Ellipsoid(20);
   HandModel hand;
   hand.fingers = 4;
   GraspPlanRequest request;
