@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -238,6 +239,9 @@ std::optional<std::string> Polish(const ContactSet& set, const Context& ctx, con
         geometry::DescribeSurfaceAt(query, curvature, ranked.contacts[i].p_OC,
                                     kCreaseReachInTipRadii * ctx.hand.tip_radius);
     if (!g.curvature.valid || g.near_crease) return std::string("final_contact_near_crease");
+    const double kappa_f = ctx.hand.fingertip_curvature();
+    if (g.curvature.kappa1 + kappa_f <= 0 || g.curvature.kappa2 + kappa_f <= 0)
+      return std::string("final_concavity_tighter_than_fingertip");
     patches[i] = SurfacePatch{g.projection.p_OS, g.curvature.nhat, g.curvature.d1, g.curvature.kappa1,
                               g.curvature.kappa2};
   }
@@ -426,17 +430,28 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
   std::optional<geometry::CurvatureEstimator> curvature_storage;
   std::optional<geometry::ClearanceChecker> clearance_storage;
   std::vector<geometry::SurfaceSample> points;
+  // An exception must not leave an OpenMP region: each section keeps its own and the
+  // first is rethrown after the region.
+  std::exception_ptr failure[2];
 #pragma omp parallel sections
   {
 #pragma omp section
-    clearance_storage.emplace(mesh);
+    try {
+      clearance_storage.emplace(mesh);
+    } catch (...) {
+      failure[0] = std::current_exception();
+    }
 #pragma omp section
-    {
+    try {
       query_storage.emplace(mesh);
       curvature_storage.emplace(mesh);
       points = geometry::SampleSurfacePoissonDisk(mesh, spacing, request.seed);
+    } catch (...) {
+      failure[1] = std::current_exception();
     }
   }
+  for (const std::exception_ptr& e : failure)
+    if (e) std::rethrow_exception(e);
   const geometry::SurfaceQuery& query = *query_storage;
   const geometry::CurvatureEstimator& curvature = *curvature_storage;
   const geometry::ClearanceChecker& clearance = *clearance_storage;
@@ -597,7 +612,12 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
         g.approach = placement.approach;
         for (double tilt : placement.tilt) g.tilt_deg.push_back(tilt * 180.0 / M_PI);
         g.family = accepted[index].family;
-        g.analysis = stability::AnalyzeGrasp(g.contacts, result.reference_point, analysis_options);
+        try {  // nothing may leave the parallel loop; a contact the model rejects is a rejection
+          g.analysis = stability::AnalyzeGrasp(g.contacts, result.reference_point, analysis_options);
+        } catch (const std::invalid_argument&) {
+          f.rejection = "final_contacts_invalid_for_the_model";
+          continue;
+        }
         g.ranking_value = model == Model::kFrictional ? g.analysis.frictional.ranking_value
                                                       : g.analysis.frictionless.ranking_value;
         if (hand.friction)
