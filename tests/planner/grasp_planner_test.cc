@@ -209,6 +209,19 @@ TEST(GraspPlannerTest, FindsFrictionlessStableGraspsInsideATorus) {
   EXPECT_GE(concave, 1);
 }
 
+TEST(GraspPlannerTest, FindsFrictionlessStableGraspsInsideTheYcbBowl) {
+  // The bowl's inside is concave: the best frictionless grasps press outward on it.
+  const geometry::LoadedMesh bowl = geometry::LoadMesh(std::string(GRASP_SHARED_MESHES) + "/ycb_024_bowl.obj");
+  const GraspPlanResult result = PlanGrasps(bowl.mesh, HandModel{}, GraspPlanRequest{});
+  ASSERT_TRUE(result.is_success()) << result.message;
+  ASSERT_FALSE(result.grasps.empty());
+  const PlannedGrasp& best = result.grasps.front();
+  EXPECT_EQ(best.analysis.verdict, stability::Verdict::kStableWithOrWithoutFriction);
+  int concave = 0;
+  for (const stability::Contact& c : best.contacts) concave += c.kappa2 < 0 ? 1 : 0;
+  EXPECT_GE(concave, 1);
+}
+
 TEST(GraspPlannerTest, TwoFingerGraspsAreRankedWithoutTheSpin) {
   HandModel hand;
   hand.fingers = 2;
