@@ -75,13 +75,15 @@ const char* ToString(CandidateFamily family);
 /// One returned grasp.
 struct PlannedGrasp {
   /// The contacts as the stability module takes them: positions on the mesh, unit
-  /// normals (turned by tilt_deg from the fitted ones so the forces balance exactly),
-  /// principal directions and curvatures, the hand's κ_f and springs, normal forces.
+  /// normals, principal directions and curvatures, the hand's κ_f and springs, forces.
+  /// Frictionless grasps: each normal is turned by tilt_deg from the fitted one onto its
+  /// force, so the forces are normal and balance exactly. Frictional grasps: the fitted
+  /// normals, and forces tilted by tilt_deg inside the friction cones.
   std::vector<stability::Contact> contacts;
   std::vector<int> sites;                         ///< indices of the contact sites used.
   std::vector<Eigen::Vector3d> fingertip_centers;  ///< p_OC + r nhat_C (m, in O).
   std::vector<Eigen::Vector3d> approach;           ///< unit link direction (= nhat_C).
-  std::vector<double> tilt_deg;  ///< normal turned from the fitted normal (deg).
+  std::vector<double> tilt_deg;  ///< see `contacts` (deg).
   CandidateFamily family{CandidateFamily::kConcurrent};
   /// The sort key (N/m): λ_min(H^s_L) on the ranked modes for frictionless grasps,
   /// λ_min(H^r_L) for frictional ones.
@@ -97,7 +99,7 @@ struct GraspPlanStats {
   int sites_sampled{0};
   int sites_usable{0};
   std::vector<std::pair<std::string, int>> sites_rejected;  ///< by reason (ToString(SiteRejection)).
-  long proposals{0};               ///< contact sets proposed.
+  long proposals{0};               ///< contact sets evaluated (for both lists, with friction).
   std::vector<std::pair<std::string, long>> candidates_rejected;  ///< by reason.
   long candidates_ranked{0};       ///< balanced, collision-free: ranked.
   long candidates_stable{0};       ///< of those, H^s ≻ 0 on the ranked modes and Eq. 21 holds.

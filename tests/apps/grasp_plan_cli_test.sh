@@ -88,6 +88,15 @@ else
   fail "hand file: $(cat "$tmp/err")"
 fi
 
+# The bundled example hand: a table at z = 0 keeps every fingertip and link above it.
+if [ "$(run "$mesh" --hand "$src/examples/hands/three_finger.json" --top 3 --candidates 2000 -o "$tmp/t.json")" -eq 0 ] \
+   && jq -e '.hand.table.offset == 0 and .stats.sites_rejected.below_table > 0
+             and ([.grasps[].fingertip_centers[][2]] | min) >= 0.01 - 1e-9' "$tmp/t.json" >/dev/null; then
+  ok
+else
+  fail "example hand with a table: $(cat "$tmp/err")"
+fi
+
 # Bad input: exit 2, one line naming the problem, nothing on stdout, no output file.
 printf '{"fingers": 3, "tip_radus": 0.01}\n' >"$tmp/typo.json"
 printf '{"fingers": "three"}\n' >"$tmp/type.json"
