@@ -88,6 +88,20 @@ else
   fail "hand file: $(cat "$tmp/err")"
 fi
 
+# --export-scene: a binary glTF 2 file (magic "glTF", version 2) with the object and the grasps.
+if [ "$(run "$mesh" --top 2 --candidates 2000 --export-scene "$tmp/scene.glb")" -eq 0 ] \
+   && [ "$(head -c 4 "$tmp/scene.glb")" = "glTF" ] && [ "$(od -An -tu4 -j4 -N4 "$tmp/scene.glb" | tr -d ' ')" = 2 ] \
+   && grep -qa '"grasp1"' "$tmp/scene.glb" && grep -qa '"grasp2"' "$tmp/scene.glb" && grep -qa '"object"' "$tmp/scene.glb"; then
+  ok
+else
+  fail "export scene: $(cat "$tmp/err")"
+fi
+if [ "$(run "$mesh" --export-scene "$tmp/scene.gltf")" -eq 2 ] && grep -q "writes .glb" "$tmp/err" && [ ! -e "$tmp/scene.gltf" ]; then
+  ok
+else
+  fail "export scene, unsupported extension"
+fi
+
 # The bundled example hand: a table at z = 0 keeps every fingertip and link above it.
 if [ "$(run "$mesh" --hand "$src/examples/hands/three_finger.json" --top 3 --candidates 2000 -o "$tmp/t.json")" -eq 0 ] \
    && jq -e '.hand.table.offset == 0 and .stats.sites_rejected.below_table > 0
