@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/ and
-# runs it; any finding fails the run. Optimised (RelWithDebInfo): at -O0 Eigen makes the
-# numerical-Hessian oracles take minutes instead of seconds.
+# runs it; any finding fails the run. Optimised: at -O0 Eigen makes the numerical-Hessian
+# oracles take minutes instead of seconds; -O1 with line tables only (-g1) compiles in
+# about half the time of -O2 -g and still gives file:line in every report.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo scripts/build.sh \
   -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DGRASP_BUILD_BENCHMARKS=OFF -DGRASP_WERROR=ON
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS="suppressions=$(pwd)/tests/lsan.supp" \
