@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "apps/command_line.h"
 #include "apps/mesh_report_io.h"
 #include "geometry/surface_point_geometry.h"
 
@@ -57,14 +58,7 @@ int main(int argc, char** argv) {
   points_option->excludes("--json");
   app.add_option("--fingertip-radius", tip_radius, "fingertip radius (m) for near_crease (default 0.01)")
       ->check(CLI::PositiveNumber);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "grasp-inspect: " << e.what() << " (see --help)\n";
-    return 2;
-  }
+  if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-inspect")) return *code;
   try {
     grasp::geometry::MeshLoadOptions options;
     if (!units.empty()) options.scale_to_m = grasp::geometry::MetresPer(grasp::geometry::ParseLengthUnit(units));

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "apps/command_line.h"
 #include "apps/file_io.h"
 #include "apps/plan_json.h"
 #include "geometry/mesh_loader.h"
@@ -71,16 +72,7 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
   app.footer("Exit codes: 0 grasps found; 3 none found (stderr and the output say why); 2 bad input (one line "
              "on stderr, nothing on stdout, no file written); 1 internal error.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "grasp-plan: " << e.what() << " (see --help)\n";
-    return 2;
-  }
+  if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-plan")) return *code;
 
   const bool show_progress = !quiet && isatty(STDERR_FILENO);
   try {

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "apps/command_line.h"
 #include "apps/file_io.h"
 #include "apps/grasp_json.h"
 
@@ -24,16 +25,7 @@ int main(int argc, char** argv) {
                  "distance of the contacts from the reference point)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--no-grip-force", no_grip, "skip the grip-force range and optimum");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "grasp-stability: " << e.what() << " (see --help)\n";
-    return 2;
-  }
+  if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-stability")) return *code;
 
   try {
     const grasp::io::GraspInput grasp = grasp::io::ParseGraspJson(grasp::io::ReadTextFile(path), path);
