@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/ and
 # runs it; any finding fails the run. Optimised: at -O0 Eigen makes the numerical-Hessian
-# oracles take minutes instead of seconds; -O1 with line tables only (-g1) compiles in
-# about half the time of -O2 -g and still gives file:line in every report.
+# oracles take minutes instead of seconds. -O1 with line tables only (-g1) still gives
+# file:line in every report; against -O2 -g it cut the whole of .ci/run from 15.5 to
+# 11.4 minutes on the 2-core machine (clean clone, 2026-12-13).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
