@@ -634,8 +634,8 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
         }
       }
     }
-    // Polishing moves the contacts by the fit's distance from the mesh (well under a
-    // millimetre), so the final values may differ slightly from the ranked ones: re-sort.
+    // Polishing moves each contact by its projection onto the mesh plus at most a quarter
+    // of the sliding reach, so the final values differ from the ranked ones: re-sort.
     std::stable_sort(grasps->begin(), grasps->end(), [](const PlannedGrasp& a, const PlannedGrasp& b) {
       if (a.ranking_value != b.ranking_value) return a.ranking_value > b.ranking_value;
       return a.sites < b.sites;
