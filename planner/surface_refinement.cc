@@ -68,7 +68,6 @@ std::optional<RefinedContacts> RefineOnSurface(const std::vector<SurfacePatch>& 
       if (out.offset[i].norm() > max_offset || psi[i] <= 0) return std::nullopt;
     }
   }
-  out.force_share.assign(psi.data(), psi.data() + n);
   if (!(out.residual <= accept_residual)) return std::nullopt;
   return out;
 }

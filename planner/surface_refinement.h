@@ -29,7 +29,6 @@ struct SurfacePatch {
 struct RefinedContacts {
   std::vector<Eigen::Vector2d> offset;  ///< tangent offset of each contact from its site (m).
   std::vector<Eigen::Vector3d> p_OC, nhat_C;  ///< on the patches (m; unit), in O.
-  std::vector<double> force_share;  ///< φ_i / mean φ.
   double residual{0};  ///< |Σ φ_i w_i| / Σ φ_i, with moments over L: the equilibrium left.
 };
 
