@@ -1,10 +1,14 @@
 #pragma once
 /// @file
-/// What every command-line tool does with its flags: --help prints and exits 0; a bad flag
-/// prints one line naming the tool and exits 2 (the exit code of bad input).
+/// What every command-line tool does with its flags and its failures: --help prints and
+/// exits 0; a bad flag or bad input prints one line naming the tool and exits 2; any other
+/// failure prints one line and exits 1.
 
 #include <CLI/CLI.hpp>
+#include <exception>
+#include <functional>
 #include <iostream>
+#include <stdexcept>
 #include <optional>
 
 namespace grasp::io {
@@ -23,6 +27,21 @@ inline std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv,
     return 2;
   }
   return std::nullopt;
+}
+
+/// Runs a tool's body and maps what it throws to exit codes: std::invalid_argument (bad
+/// input, its message names the file or field) → 2, anything else → 1, each as one line on
+/// stderr prefixed with the tool's name. Otherwise the body's own exit code.
+inline int RunTool(const char* tool, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << tool << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << tool << ": error: " << e.what() << "\n";
+    return 1;
+  }
 }
 
 }  // namespace grasp::io

@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   app.add_option("--fingertip-radius", tip_radius, "fingertip radius (m) for near_crease (default 0.01)")
       ->check(CLI::PositiveNumber);
   if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-inspect")) return *code;
-  try {
+  return grasp::io::RunTool("grasp-inspect", [&]() -> int {
     grasp::geometry::MeshLoadOptions options;
     if (!units.empty()) options.scale_to_m = grasp::geometry::MetresPer(grasp::geometry::ParseLengthUnit(units));
     if (scale > 0.0) options.scale_to_m = scale;
@@ -88,12 +88,6 @@ int main(int argc, char** argv) {
     }
     for (const auto& w : loaded.report.warnings) std::cerr << "grasp-inspect: warning: " << w << "\n";
     for (const auto& w : report.warnings) std::cerr << "grasp-inspect: warning: " << w << "\n";
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "grasp-inspect: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "grasp-inspect: internal error: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-plan")) return *code;
 
   const bool show_progress = !quiet && isatty(STDERR_FILENO);
-  try {
+  return grasp::io::RunTool("grasp-plan", [&]() -> int {
     HandModel hand = defaults;
     if (!hand_path.empty()) hand = grasp::io::ParseHandJson(grasp::io::ReadTextFile(hand_path), hand_path);
     if (fingers) hand.fingers = *fingers;
@@ -143,12 +143,6 @@ int main(int argc, char** argv) {
       std::cerr << "grasp-plan: " << mesh_path << ": " << result.message << "\n";
       return kExitNoGrasp;
     }
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "grasp-plan: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "grasp-plan: error: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

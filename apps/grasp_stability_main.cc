@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-grip-force", no_grip, "skip the grip-force range and optimum");
   if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-stability")) return *code;
 
-  try {
+  return grasp::io::RunTool("grasp-stability", [&]() -> int {
     const grasp::io::GraspInput grasp = grasp::io::ParseGraspJson(grasp::io::ReadTextFile(path), path);
     grasp::stability::GraspAnalysisOptions options;
     options.characteristic_length = grasp.characteristic_length;
@@ -40,12 +40,6 @@ int main(int argc, char** argv) {
       std::cout << grasp::io::FormatAnalysis(analysis);
     }
     for (const auto& w : analysis.warnings) std::cerr << "grasp-stability: warning: " << w << "\n";
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "grasp-stability: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "grasp-stability: internal error: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -2,25 +2,21 @@
 # CLI contract of grasp-inspect: reports, warnings on stderr, exit code 2 for bad input.
 # Usage: grasp_inspect_cli_test.sh BINARY MESH_DIR
 set -u
+# shellcheck source=tests/apps/cli_harness.sh
+source "$(dirname "$0")/cli_harness.sh"
 bin=$1
 meshes=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-fail() { echo "FAIL $1"; failed=$((failed + 1)); }
-run() { "$bin" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null; echo $?; }
 
 [ "$(run "$meshes/ycb_025_mug.obj")" -eq 0 ] && grep -q "watertight: yes" "$tmp/out" && [ ! -s "$tmp/err" ] \
-  && passed=$((passed + 1)) || fail "mug report"
+  && ok || fail "mug report"
 [ "$(run "$meshes/ycb_025_mug.obj" --json)" -eq 0 ] && grep -q '"watertight": true' "$tmp/out" \
-  && grep -q '"volume": 0.000138' "$tmp/out" && passed=$((passed + 1)) || fail "mug json"
+  && grep -q '"volume": 0.000138' "$tmp/out" && ok || fail "mug json"
 [ "$(run "$meshes/ref_stanford_bunny.obj")" -eq 0 ] && grep -q "warning: open mesh: 223 boundary edges" "$tmp/err" \
-  && grep -q "volume: undefined" "$tmp/out" && passed=$((passed + 1)) || fail "bunny warning"
+  && grep -q "volume: undefined" "$tmp/out" && ok || fail "bunny warning"
 [ "$(run "$meshes/ycb_025_mug.obj" --units cm)" -eq 0 ] && grep -q "scale to metres 0.01" "$tmp/out" \
-  && passed=$((passed + 1)) || fail "units cm"
+  && ok || fail "units cm"
 [ "$(run "$meshes/ycb_025_mug.obj" --scale 1000)" -eq 0 ] && grep -q "load it with units mm" "$tmp/err" \
-  && passed=$((passed + 1)) || fail "size warning"
+  && ok || fail "size warning"
 
 # --curvature-at: one row per point in order, with a header; the side of the can faces out
 # with k1 ≈ 1/r around it; a point above the lid projects onto the (ringed) lid, facing up.
@@ -29,7 +25,7 @@ if [ "$(run "$meshes/ycb_005_tomato_soup_can.obj" --curvature-at "$tmp/points.cs
    && [ "$(head -1 "$tmp/out")" = "x,y,z,nx,ny,nz,k1,k2,d1x,d1y,d1z,near_crease" ] && [ "$(wc -l <"$tmp/out")" -eq 3 ] \
    && awk -F, 'NR == 2 { exit !($4 > 0.95 && $7 > 20 && $7 < 40 && $12 == 0) }' "$tmp/out" \
    && awk -F, 'NR == 3 { exit !($6 > 0.5) }' "$tmp/out"; then  # faces up: the lid is ringed
-  passed=$((passed + 1))
+  ok
 else
   fail "curvature-at: $(cat "$tmp/out" "$tmp/err")"
 fi
@@ -38,7 +34,7 @@ printf '0.1,0.2,nan\n' >"$tmp/nan.csv"
 for c in "short.csv|short.csv:1: expected three finite numbers" "nan.csv|nan.csv:1: expected three finite numbers" \
          "absent.csv|absent.csv: cannot open"; do
   if [ "$(run "$meshes/ycb_005_tomato_soup_can.obj" --curvature-at "$tmp/${c%%|*}")" -eq 2 ] && grep -q -- "${c#*|}" "$tmp/err" \
-     && [ ! -s "$tmp/out" ]; then passed=$((passed + 1)); else fail "points ${c%%|*}: $(cat "$tmp/err")"; fi
+     && [ ! -s "$tmp/out" ]; then ok; else fail "points ${c%%|*}: $(cat "$tmp/err")"; fi
 done
 
 printf 'v nan 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\n' >"$tmp/nan.obj"
@@ -53,14 +49,13 @@ for c in "nope.obj|no such file" "$tmp|is a directory" "$tmp/broken.stl|broken.s
   pattern=${c#*|}
   [ "$target" = nope.obj ] && target=$tmp/nope.obj
   if [ "$(run "$target")" -eq 2 ] && grep -q -- "$pattern" "$tmp/err" && [ ! -s "$tmp/out" ]; then
-    passed=$((passed + 1))
+    ok
   else
     fail "bad file $target: $(cat "$tmp/err")"
   fi
 done
 for args in "--units km" "--units mm --scale 2" "--scale -1" "--frobnicate"; do
   # shellcheck disable=SC2086
-  if [ "$(run "$meshes/ycb_025_mug.obj" $args)" -eq 2 ] && [ ! -s "$tmp/out" ]; then passed=$((passed + 1)); else fail "flags $args"; fi
+  if [ "$(run "$meshes/ycb_025_mug.obj" $args)" -eq 2 ] && [ ! -s "$tmp/out" ]; then ok; else fail "flags $args"; fi
 done
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

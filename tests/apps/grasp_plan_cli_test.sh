@@ -3,17 +3,13 @@
 # the same numbers, determinism across threads, exit codes, and no output file on error.
 # Usage: grasp_plan_cli_test.sh GRASP_PLAN GRASP_STABILITY SOURCE_DIR
 set -u
+# shellcheck source=tests/apps/cli_harness.sh
+source "$(dirname "$0")/cli_harness.sh"
 plan=$1
 stability=$2
 src=$3
 mesh=$src/meshes/ycb_006_mustard_bottle.obj
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-fail() { echo "FAIL $1"; failed=$((failed + 1)); }
-ok() { passed=$((passed + 1)); }
-run() { "$plan" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null; echo $?; }
+bin=$plan
 
 # The main job: a ranked table on stdout, the whole plan in the JSON file.
 if [ "$(run "$mesh" --top 5 --candidates 3000 -o "$tmp/plan.json")" -eq 0 ] && grep -q "^1 " "$tmp/out" \
@@ -155,5 +151,4 @@ if [ "$(cat "$tmp/keep.json")" = '{"old": true}' ] && [ -z "$(ls -A "$tmp" | gre
 if [ "$(run --help)" -eq 0 ] && grep -q -- "--time-limit" "$tmp/out" && grep -q -- "--export-scene" "$tmp/out" \
    && grep -q "Exit codes" "$tmp/out"; then ok; else fail "help"; fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -2,12 +2,10 @@
 # CLI contract of grasp-stability: exit codes, streams, one-line messages.
 # Usage: grasp_stability_cli_test.sh BINARY SOURCE_DIR
 set -u
+# shellcheck source=tests/apps/cli_harness.sh
+source "$(dirname "$0")/cli_harness.sh"
 bin=$1
 src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
 
 check() {  # check NAME EXPECTED_CODE STDERR_PATTERN STDOUT_EMPTY(yes|no) -- ARGS...
   local name=$1 code=$2 pattern=$3 empty=$4
@@ -23,7 +21,7 @@ check() {  # check NAME EXPECTED_CODE STDERR_PATTERN STDOUT_EMPTY(yes|no) -- ARG
   if [ "$empty" = yes ] && [ "$(wc -l <"$tmp/err")" -ne 1 ]; then
     echo "FAIL $name: expected a one-line message, got:"; cat "$tmp/err"; ok=0
   fi
-  if [ $ok -eq 1 ]; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
+  if [ $ok -eq 1 ]; then ok; else failed=$((failed + 1)); fi
 }
 
 ex=$src/examples/grasps
@@ -77,5 +75,4 @@ check "unknown flag" 2 "--frobnicate" yes -- "$ex/seed_grasp_II.json" --frobnica
 check "bad length" 2 "characteristic-length" yes -- "$ex/seed_grasp_II.json" --characteristic-length -1
 check "no argument" 2 "GRASP is required" yes --
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish
