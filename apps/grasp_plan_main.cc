@@ -9,6 +9,7 @@
 #include "apps/command_line.h"
 #include "apps/file_io.h"
 #include "apps/plan_json.h"
+#include "apps/plan_options.h"
 #include "geometry/mesh_loader.h"
 #include "geometry/scene_export.h"
 
@@ -32,37 +33,12 @@ int main(int argc, char** argv) {
                "in frictionless equilibrium, ranked by the smallest eigenvalue of the frictionless grasp "
                "stiffness H^s (Yamada et al.'s 3D spring model) about the volume centroid. See "
                "docs/grasp-plan.md."};
-  const HandModel defaults;
-  const grasp::planner::GraspPlanRequest request_defaults;
-  std::string mesh_path, hand_path, output_path, format = "json", units;
-  double scale = 0;
-  std::optional<int> fingers;
-  std::optional<double> tip_radius, force, friction, table_z, link_radius, link_length, span;
-  std::vector<double> stiffness;
-  int candidates = request_defaults.max_candidates, top = request_defaults.top_k, threads = 0;
-  std::uint64_t seed = request_defaults.seed;
-  double time_limit = 0;
+  grasp::io::PlanOptions plan;
+  std::string mesh_path, output_path, format = "json";
   bool quiet = false;
   std::string scene_path;
   app.add_option("MESH", mesh_path, "object mesh, any format assimp reads (OBJ, STL, PLY, glTF, ...)")->required();
-  app.add_option("--hand", hand_path, "hand file (JSON, docs/grasp-plan.md); flags below override it");
-  app.add_option("--fingers", fingers, "number of fingers, 2 to 5 (default 3)");
-  app.add_option("--tip-radius", tip_radius, "fingertip sphere radius, m (default 0.01)");
-  app.add_option("--stiffness", stiffness, "contact springs k_n [k_1 k_2], N/m (default 1000 1000 1000)")
-      ->expected(1, 3);
-  app.add_option("--force", force, "grip force: the mean normal force, N (default 5)");
-  app.add_option("--link-radius", link_radius, "finger link capsule radius, m (default 0.007)");
-  app.add_option("--link-length", link_length, "finger link length behind the tip, m (default 0.1)");
-  app.add_option("--span", span, "largest distance between fingertip centres, m (default 0.25)");
-  app.add_option("--friction", friction, "friction coefficient mu >= 0, reported with the hand (default none)");
-  app.add_option("--table", table_z, "a table at z = Z (m, +z up) that fingers must stay above");
-  app.add_option("--candidates", candidates, "equilibrium candidates to rank (default 20000)");
-  app.add_option("--top", top, "grasps to report (default 10)");
-  app.add_option("--seed", seed, "random seed (default 1); the same seed gives the same output");
-  app.add_option("--threads", threads, "OpenMP threads (default: all); the output does not depend on it");
-  app.add_option("--time-limit", time_limit, "wall-clock limit, s (default none)");
-  auto* units_option = app.add_option("--units", units, "length unit of the mesh file: m, cm, mm or in (default m)");
-  app.add_option("--scale", scale, "metres per mesh file unit, instead of --units")->excludes(units_option);
+  grasp::io::AddPlanOptions(app, plan);
   app.add_option("--output,-o", output_path, "write the whole plan to this file (written atomically)");
   app.add_option("--format", format, "format of --output (or of stdout without it): json or csv")
       ->check(CLI::IsMember({"json", "csv"}));
@@ -76,42 +52,14 @@ int main(int argc, char** argv) {
 
   const bool show_progress = !quiet && isatty(STDERR_FILENO);
   return grasp::io::RunTool("grasp-plan", [&]() -> int {
-    HandModel hand = defaults;
-    if (!hand_path.empty()) hand = grasp::io::ParseHandJson(grasp::io::ReadTextFile(hand_path), hand_path);
-    if (fingers) hand.fingers = *fingers;
-    if (tip_radius) {
-      hand.tip_radius = *tip_radius;
-      // Keep the default link and spacing proportionate to a changed tip.
-      if (hand_path.empty() && !link_radius) hand.link_radius = 0.7 * *tip_radius;
-      if (hand_path.empty()) hand.min_spacing = std::max(hand.min_spacing, 2.5 * *tip_radius);
-    }
-    if (!stiffness.empty()) {
-      hand.stiffness.setConstant(stiffness[0]);
-      for (std::size_t i = 1; i < stiffness.size(); ++i) hand.stiffness[i] = stiffness[i];
-    }
-    if (force) hand.grip_force = *force;
-    if (link_radius) hand.link_radius = *link_radius;
-    if (link_length) hand.link_length = *link_length;
-    if (span) hand.max_span = *span;
-    if (friction) hand.friction = *friction;
-    if (table_z) hand.table = grasp::planner::TablePlane{Eigen::Vector3d::UnitZ(), *table_z};
-    grasp::planner::ValidateHand(hand);
-
-    grasp::planner::GraspPlanRequest request;
-    request.max_candidates = candidates;
-    request.top_k = top;
-    request.seed = seed;
-    request.threads = threads;
-    request.time_limit = time_limit;
-    grasp::planner::ValidateRequest(request);
+    const HandModel hand = grasp::io::MakeHand(plan);
+    grasp::planner::GraspPlanRequest request = grasp::io::MakeRequest(plan);
     if (show_progress) {
       request.on_stage = [](const std::string& stage) { std::cerr << "\rgrasp-plan: " << stage << "...      " << std::flush; };
     }
 
     const std::string scene_format = scene_path.empty() ? "" : SceneFormatFor(scene_path);
-    grasp::geometry::MeshLoadOptions load;
-    if (!units.empty()) load.scale_to_m = grasp::geometry::MetresPer(grasp::geometry::ParseLengthUnit(units));
-    if (scale != 0) load.scale_to_m = scale;
+    const grasp::geometry::MeshLoadOptions load = grasp::io::MakeLoadOptions(plan);
     if (show_progress) std::cerr << "grasp-plan: loading " << mesh_path << std::flush;
     const grasp::geometry::LoadedMesh loaded = grasp::geometry::LoadMesh(mesh_path, load);
     const grasp::planner::GraspPlanResult result = grasp::planner::PlanGrasps(loaded.mesh, hand, request);
@@ -133,11 +81,11 @@ int main(int argc, char** argv) {
     }
     if (!output_path.empty()) {
       grasp::io::WriteFileAtomically(output_path, document);
-      std::cout << grasp::io::FormatPlanTable(result, top);
+      std::cout << grasp::io::FormatPlanTable(result, plan.top);
     } else if (app.count("--format") > 0) {
       std::cout << document;
     } else {
-      std::cout << grasp::io::FormatPlanTable(result, top);
+      std::cout << grasp::io::FormatPlanTable(result, plan.top);
     }
     if (!result.is_success()) {
       std::cerr << "grasp-plan: " << mesh_path << ": " << result.message << "\n";

@@ -1,0 +1,73 @@
+#include "apps/plan_options.h"
+
+#include <algorithm>
+
+#include "apps/file_io.h"
+#include "apps/plan_json.h"
+
+namespace grasp::io {
+
+void AddPlanOptions(CLI::App& app, PlanOptions& o) {
+  app.add_option("--hand", o.hand_path, "hand file (JSON, docs/grasp-plan.md); flags below override it");
+  app.add_option("--fingers", o.fingers, "number of fingers, 2 to 5 (default 3)");
+  app.add_option("--tip-radius", o.tip_radius, "fingertip sphere radius, m (default 0.01)");
+  app.add_option("--stiffness", o.stiffness, "contact springs k_n [k_1 k_2], N/m (default 1000 1000 1000)")
+      ->expected(1, 3);
+  app.add_option("--force", o.force, "grip force: the mean normal force, N (default 5)");
+  app.add_option("--link-radius", o.link_radius, "finger link capsule radius, m (default 0.007)");
+  app.add_option("--link-length", o.link_length, "finger link length behind the tip, m (default 0.1)");
+  app.add_option("--span", o.span, "largest distance between fingertip centres, m (default 0.25)");
+  app.add_option("--friction", o.friction, "friction coefficient mu >= 0, reported with the hand (default none)");
+  app.add_option("--table", o.table_z, "a table at z = Z (m, +z up) that fingers must stay above");
+  app.add_option("--candidates", o.candidates, "equilibrium candidates to rank (default 20000)");
+  app.add_option("--top", o.top, "grasps to report (default 10)");
+  app.add_option("--seed", o.seed, "random seed (default 1); the same seed gives the same output");
+  app.add_option("--threads", o.threads, "OpenMP threads (default: all); the output does not depend on it");
+  app.add_option("--time-limit", o.time_limit, "wall-clock limit, s (default none)");
+  auto* units = app.add_option("--units", o.units, "length unit of the mesh file: m, cm, mm or in (default m)");
+  app.add_option("--scale", o.scale, "metres per mesh file unit, instead of --units")->excludes(units);
+}
+
+planner::HandModel MakeHand(const PlanOptions& o) {
+  planner::HandModel hand;
+  if (!o.hand_path.empty()) hand = ParseHandJson(ReadTextFile(o.hand_path), o.hand_path, hand);
+  if (o.fingers) hand.fingers = *o.fingers;
+  if (o.tip_radius) {
+    hand.tip_radius = *o.tip_radius;
+    // Keep the default link and spacing proportionate to a changed tip.
+    if (o.hand_path.empty() && !o.link_radius) hand.link_radius = 0.7 * *o.tip_radius;
+    if (o.hand_path.empty()) hand.min_spacing = std::max(hand.min_spacing, 2.5 * *o.tip_radius);
+  }
+  if (!o.stiffness.empty()) {
+    hand.stiffness.setConstant(o.stiffness[0]);
+    for (std::size_t i = 1; i < o.stiffness.size(); ++i) hand.stiffness[static_cast<Eigen::Index>(i)] = o.stiffness[i];
+  }
+  if (o.force) hand.grip_force = *o.force;
+  if (o.link_radius) hand.link_radius = *o.link_radius;
+  if (o.link_length) hand.link_length = *o.link_length;
+  if (o.span) hand.max_span = *o.span;
+  if (o.friction) hand.friction = *o.friction;
+  if (o.table_z) hand.table = planner::TablePlane{Eigen::Vector3d::UnitZ(), *o.table_z};
+  planner::ValidateHand(hand);
+  return hand;
+}
+
+planner::GraspPlanRequest MakeRequest(const PlanOptions& o) {
+  planner::GraspPlanRequest request;
+  request.max_candidates = o.candidates;
+  request.top_k = o.top;
+  request.seed = o.seed;
+  request.threads = o.threads;
+  request.time_limit = o.time_limit;
+  planner::ValidateRequest(request);
+  return request;
+}
+
+geometry::MeshLoadOptions MakeLoadOptions(const PlanOptions& o) {
+  geometry::MeshLoadOptions load;
+  if (!o.units.empty()) load.scale_to_m = geometry::MetresPer(geometry::ParseLengthUnit(o.units));
+  if (o.scale) load.scale_to_m = *o.scale;
+  return load;
+}
+
+}  // namespace grasp::io
