@@ -55,7 +55,7 @@ install(TARGETS grasp_stability grasp_geometry grasp_planner EXPORT grasp_planne
 foreach(module stability geometry planner)
   install(DIRECTORY ${module}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${module} FILES_MATCHING PATTERN "*.h")
 endforeach()
-install(TARGETS grasp-plan grasp-stability grasp-inspect RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS grasp-plan grasp-bench grasp-stability grasp-inspect RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set(GRASP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/grasp_planner)
 install(EXPORT grasp_plannerTargets NAMESPACE grasp:: DESTINATION ${GRASP_CMAKE_DIR})
 configure_package_config_file(cmake/grasp_plannerConfig.cmake.in

@@ -246,4 +246,11 @@ LoadedMesh LoadMeshFromMemory(const void* data, std::size_t size, const std::str
   return FromScene(scene, importer, name, options);
 }
 
+bool IsImportableMeshFile(const std::string& path) {
+  const std::string extension = std::filesystem::path(path).extension().string();
+  if (extension.empty()) return false;
+  static const Assimp::Importer importer;  // IsExtensionSupported() only reads its importer list
+  return importer.IsExtensionSupported(extension);
+}
+
 }  // namespace grasp::geometry

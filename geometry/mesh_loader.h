@@ -63,4 +63,8 @@ LoadedMesh LoadMeshFromMemory(const void* data, std::size_t size, const std::str
 /// @throws std::invalid_argument for an index out of range or a non-finite coordinate.
 LoadedMesh MakeMesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const std::string& name = "mesh");
 
+/// Whether assimp imports files named like `path` (by extension, case-insensitive): how a
+/// directory of meshes is told from the textures and notes beside them.
+bool IsImportableMeshFile(const std::string& path);
+
 }  // namespace grasp::geometry

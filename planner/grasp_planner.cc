@@ -388,6 +388,18 @@ double MaxOffset(double spacing) { return 2 * spacing; }
 
 }  // namespace
 
+const std::vector<std::string>& CandidateRejectionReasons() {
+  static const std::vector<std::string> reasons{
+      ToString(CandidateRejection::kNoEquilibrium),  ToString(CandidateRejection::kOutsideFrictionCones),
+      ToString(CandidateRejection::kSpan),           ToString(CandidateRejection::kSpacing),
+      ToString(CandidateRejection::kFingersCollide), "final_no_equilibrium_on_mesh",
+      "final_contact_near_crease",                   "final_concavity_tighter_than_fingertip",
+      "final_fingertip_penetrates",                  "final_link_hits_object",
+      "final_below_table",                           "final_outside_friction_cones",
+      "final_contacts_invalid_for_the_model"};
+  return reasons;
+}
+
 GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel& hand,
                            const GraspPlanRequest& request) {
   ValidateHand(hand);

@@ -114,6 +114,12 @@ struct GraspPlanStats {
   std::vector<std::pair<std::string, double>> seconds;
 };
 
+/// Every reason GraspPlanStats::candidates_rejected and frictional_candidates_rejected can
+/// name, in a fixed order: per candidate (no equilibrium within the tilt, outside the
+/// friction cones, span, spacing, fingers colliding), then the re-checks of the reported
+/// grasps as placed ("final_..."). Tables with one column per reason use this list.
+const std::vector<std::string>& CandidateRejectionReasons();
+
 struct GraspPlanResult {
   GraspPlanStatus status{GraspPlanStatus::kNoGrasp};
   std::string message;  ///< why, when not kSuccess; notes otherwise.

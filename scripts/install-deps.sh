@@ -12,6 +12,7 @@ packages=(
   libcli11-dev           # command-line flags (apps)
   libgtest-dev libgmock-dev  # GoogleTest (tests)
   libbenchmark-dev       # Google Benchmark (bench)
+  jq                     # JSON checks in the command-line tests (tests/apps/*.sh)
 )
 # OpenMP comes with g++ (libgomp), part of build-essential.
 

@@ -20,6 +20,10 @@ grasp_add_test(contact_test stability/contact_test.cc)
 grasp_add_test(grasp_quality_test stability/grasp_quality_test.cc)
 grasp_add_test(grasp_json_test apps/grasp_json_test.cc)
 target_compile_definitions(grasp_json_test PRIVATE GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+grasp_add_test(bench_table_test apps/bench_table_test.cc)
+grasp_add_test(bench_dataset_test apps/bench_dataset_test.cc)
+grasp_add_test(bench_runner_test apps/bench_runner_test.cc)
+target_compile_definitions(bench_runner_test PRIVATE GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_test(NAME grasp_stability_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_stability_cli_test.sh
@@ -58,5 +62,9 @@ grasp_add_planner_test(grasp_planner_test planner/grasp_planner_test.cc)
 add_test(NAME grasp_plan_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_plan_cli_test.sh
                  $<TARGET_FILE:grasp-plan> $<TARGET_FILE:grasp-stability> ${PROJECT_SOURCE_DIR})
+add_test(NAME grasp_bench_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_bench_cli_test.sh
+                 $<TARGET_FILE:grasp-bench> $<TARGET_FILE:grasp-plan> ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_SOURCE_DIR}/../shared/meshes)
 add_test(NAME install_consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})

@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -106,6 +107,11 @@ void CheckGraspsIndependently(const TriangleMesh& input, const HandModel& hand, 
 void CheckPlanIndependently(const TriangleMesh& input, const HandModel& hand, const GraspPlanRequest& request,
                             const GraspPlanResult& result, double max_normal_angle_deg) {
   CheckGraspsIndependently(input, hand, request, result, result.grasps, max_normal_angle_deg, false);
+  // Every rejection is one that tables with a column per reason (grasp-bench) list.
+  const std::vector<std::string>& reasons = grasp::planner::CandidateRejectionReasons();
+  for (const auto* list : {&result.stats.candidates_rejected, &result.stats.frictional_candidates_rejected})
+    for (const auto& [reason, count] : *list)
+      EXPECT_NE(std::find(reasons.begin(), reasons.end(), reason), reasons.end()) << reason;
   if (hand.friction) CheckGraspsIndependently(input, hand, request, result, result.frictional_grasps, max_normal_angle_deg, true);
 }
 
