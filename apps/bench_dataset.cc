@@ -1,5 +1,7 @@
 #include "apps/bench_dataset.h"
 
+#include <fnmatch.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -12,7 +14,9 @@
 namespace grasp::io {
 namespace fs = std::filesystem;
 
-std::vector<DatasetEntry> ListDataset(const std::string& path) {
+namespace {
+
+std::vector<DatasetEntry> ListAll(const std::string& path) {
   std::error_code ec;
   std::vector<DatasetEntry> entries;
   if (!fs::exists(path, ec)) throw std::invalid_argument(path + ": no such file or directory");
@@ -51,6 +55,18 @@ std::vector<DatasetEntry> ListDataset(const std::string& path) {
     entries.push_back({name, p.is_absolute() ? name : (base / p).string()});
   }
   if (entries.empty()) throw std::invalid_argument(path + ": the list names no mesh file");
+  return entries;
+}
+
+}  // namespace
+
+std::vector<DatasetEntry> ListDataset(const std::string& path, const std::string& include) {
+  std::vector<DatasetEntry> entries = ListAll(path);
+  if (include.empty()) return entries;
+  entries.erase(std::remove_if(entries.begin(), entries.end(),
+                               [&](const DatasetEntry& e) { return fnmatch(include.c_str(), e.name.c_str(), 0) != 0; }),
+                entries.end());
+  if (entries.empty()) throw std::invalid_argument(path + ": no mesh matches --include '" + include + "'");
   return entries;
 }
 

@@ -19,9 +19,11 @@ struct DatasetEntry {
 /// - a file assimp imports: that one mesh;
 /// - any other file: a list, one path per line (relative paths from the list's directory;
 ///   blank lines and lines starting with '#' skipped), in the list's order.
+/// With `include` (a shell pattern, fnmatch(3), e.g. "ycb_*.obj"), only the meshes whose
+/// name matches.
 /// @throws std::invalid_argument naming the path when it is missing or unreadable, when a
-///   list names a path twice, or when the dataset has no mesh.
-std::vector<DatasetEntry> ListDataset(const std::string& path);
+///   list names a path twice, or when the dataset has no mesh (that matches).
+std::vector<DatasetEntry> ListDataset(const std::string& path, const std::string& include = "");
 
 /// Shard K of N (1 ≤ K ≤ N) takes the meshes whose listing index i has i mod N = K − 1:
 /// balanced to one mesh, and the N shards together take every mesh once.

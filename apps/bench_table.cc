@@ -349,7 +349,7 @@ std::string FormatSummary(const json& s) {
   for (const auto& [status, count] : s["status"].items()) out << " " << count.get<long>() << " " << status;
   out << "\n";
   const json& t = s["totals"];
-  out << std::setprecision(2) << "time: total " << t["total_seconds"].get<double>() << " s, load "
+  out << std::setprecision(2) << "time summed over the meshes: " << t["total_seconds"].get<double>() << " s, load "
       << t["load_seconds"].get<double>() << " s";
   if (t.contains("bvh_seconds"))
     out << ", FCL BVH build " << t["bvh_seconds"].get<double>() << " s; total / (load + BVH) = "
@@ -385,9 +385,13 @@ std::string FormatSummary(const json& s) {
   }
   if (!s["failed"].empty()) {
     out << "failed:\n";
-    for (const json& r : s["failed"])
+    constexpr std::size_t kShown = 10;
+    for (std::size_t i = 0; i < std::min(kShown, s["failed"].size()); ++i) {
+      const json& r = s["failed"][i];
       out << "  " << r["file"].get<std::string>() << ": " << r["status"].get<std::string>() << ": "
           << r["message"].get<std::string>() << "\n";
+    }
+    if (s["failed"].size() > kShown) out << "  ... and " << s["failed"].size() - kShown << " more (status column)\n";
   }
   return out.str();
 }

@@ -106,22 +106,25 @@ bool IsFailure(const BenchRow& row) {
 }
 
 /// The whole results document (docs/grasp-bench.md).
-json ResultsJson(const std::vector<BenchRow>& rows, json settings, json dataset, bool complete) {
+json ResultsJson(const std::vector<BenchRow>& rows, json settings, json dataset, bool complete, json wall_seconds) {
   return json{{"tool", "grasp-bench"},
               {"complete", complete},
+              {"wall_seconds", std::move(wall_seconds)},
               {"settings", std::move(settings)},
               {"dataset", std::move(dataset)},
               {"summary", grasp::io::SummariseRows(rows)},
               {"rows", rows}};
 }
 
+/// Writes the CSV and the JSON atomically; `wall_seconds` is this session's wall-clock time
+/// (null for a merge).
 void WriteTables(const std::string& csv_path, const std::string& json_path, std::vector<BenchRow> rows,
-                 const json& settings, const json& dataset, bool complete) {
+                 const json& settings, const json& dataset, bool complete, const json& wall_seconds) {
   grasp::io::SortRows(&rows);
   std::string text = grasp::io::CsvHeader();
   for (const BenchRow& r : rows) text += grasp::io::RowToCsv(r);
   grasp::io::WriteFileAtomically(csv_path, text);
-  if (!json_path.empty()) grasp::io::WriteFileAtomically(json_path, ResultsJson(rows, settings, dataset, complete).dump(2) + "\n");
+  if (!json_path.empty()) grasp::io::WriteFileAtomically(json_path, ResultsJson(rows, settings, dataset, complete, wall_seconds).dump(2) + "\n");
 }
 
 int Merge(const std::vector<std::string>& inputs, const std::string& out, const std::string& json_path) {
@@ -148,7 +151,7 @@ int Merge(const std::vector<std::string>& inputs, const std::string& out, const 
   }
   json inputs_json = inputs;
   WriteTables(out, json_path, rows, json{{"id", rows.front()["settings"]}},
-              json{{"id", dataset_id}, {"merged_from", inputs_json}}, missing.empty());
+              json{{"id", dataset_id}, {"merged_from", inputs_json}}, missing.empty(), nullptr);
   std::cout << grasp::io::FormatSummary(grasp::io::SummariseRows(rows));
   return 0;
 }
@@ -160,12 +163,13 @@ int main(int argc, char** argv) {
                "rejections, stable counts, best ranking value, peak memory, status) in a CSV that survives "
                "interruption, a JSON copy, and a summary. See docs/grasp-bench.md."};
   grasp::io::PlanOptions plan;
-  std::string dataset_path, out = "grasp-bench.csv", json_path, shard_text = "1/1";
+  std::string dataset_path, include, out = "grasp-bench.csv", json_path, shard_text = "1/1";
   bool resume = false, overwrite = false, quiet = false, baseline = false;
   int jobs = 1;
   double mesh_timeout = 0, memory_limit = 0;
   app.add_option("DATASET", dataset_path,
                  "a directory of meshes (searched recursively), a text file listing mesh paths, or one mesh");
+  app.add_option("--include", include, "only the meshes whose name matches this shell pattern, e.g. 'ycb_*.obj'");
   grasp::io::AddPlanOptions(app, plan);
   app.add_option("--out", out, "results CSV, one row per mesh, appended as meshes finish (default grasp-bench.csv)");
   app.add_option("--json", json_path, "also write the results and summary as JSON (written at the end)");
@@ -209,7 +213,7 @@ int main(int argc, char** argv) {
       std::cerr << "grasp-bench: warning: " << jobs << " jobs x " << settings.request.threads << " threads exceed the "
                 << cpus << " CPUs: the times will be slower than alone\n";
 
-    const std::vector<grasp::io::DatasetEntry> dataset = grasp::io::ListDataset(dataset_path);
+    const std::vector<grasp::io::DatasetEntry> dataset = grasp::io::ListDataset(dataset_path, include);
     std::vector<std::string> names;
     for (const auto& e : dataset) names.push_back(e.name);
     settings.settings_id = grasp::io::SettingsId(settings.hand, settings.request, settings.load);
@@ -259,7 +263,7 @@ int main(int argc, char** argv) {
                                {"time_limit", settings.request.time_limit}}},
                              {"units_scale", settings.load.scale_to_m},
                              {"jobs", jobs}};
-    const json dataset_json{{"path", dataset_path}, {"id", settings.dataset_id}, {"shard", shard.ToString()},
+    const json dataset_json{{"path", dataset_path}, {"include", include}, {"id", settings.dataset_id}, {"shard", shard.ToString()},
                             {"meshes_in_shard", in_shard}};
 
     Journal journal(out, rows);
@@ -286,13 +290,19 @@ int main(int argc, char** argv) {
         },
         [] { return g_interrupted != 0; }, progress);
     if (show_progress) std::cerr << "\r" << std::string(100, ' ') << "\r" << std::flush;
-    WriteTables(out, json_path, rows, settings_json, dataset_json, completed);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    WriteTables(out, json_path, rows, settings_json, dataset_json, completed, wall);
     if (!completed) {
       std::cerr << "grasp-bench: interrupted after " << rows.size() << " of " << in_shard << " meshes; the rows are in "
                 << out << "; run the same command with --resume to continue\n";
       return kExitInterrupted;
     }
-    if (!quiet) std::cout << grasp::io::FormatSummary(grasp::io::SummariseRows(rows));
+    if (!quiet) {
+      std::cout << std::fixed << std::setprecision(2) << "wall time: " << wall << " s for " << finished << " meshes ("
+                << jobs << " at a time, " << settings.request.threads
+                << (settings.request.threads == 1 ? " thread" : " threads") << " each)\n";
+      std::cout << grasp::io::FormatSummary(grasp::io::SummariseRows(rows));
+    }
     return 0;
   });
 }

@@ -68,3 +68,7 @@ add_test(NAME grasp_bench_cli
                  ${PROJECT_SOURCE_DIR}/../shared/meshes)
 add_test(NAME install_consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+
+# Test helper: finer copies of a mesh for the large-mesh benchmarks (BENCHMARKS.md).
+add_executable(subdivide-mesh tools/subdivide_mesh.cc)
+target_link_libraries(subdivide-mesh PRIVATE grasp::geometry)
