@@ -125,12 +125,14 @@ BenchRow RunMesh(long index, const DatasetEntry& entry, const BenchSettings& set
       return row;
     }
     const double load_seconds = SecondsSince(start);
+    FillRowFromPlan(loaded, load_seconds, planner::PlanGrasps(loaded.mesh, settings.hand, settings.request), &row);
+    // The baseline after the plan, so that the plan, not the baseline, pays for the fresh
+    // process's first page faults: the ratio errs against the planner.
     if (settings.measure_bvh) {
       const Clock::time_point t = Clock::now();
       const geometry::ClearanceChecker bvh(loaded.mesh);
       row["bvh_seconds"] = SecondsSince(t);
     }
-    FillRowFromPlan(loaded, load_seconds, planner::PlanGrasps(loaded.mesh, settings.hand, settings.request), &row);
   } catch (const std::bad_alloc&) {
     row["status"] = "out_of_memory";
     row["message"] = "out of memory" + std::string(settings.memory_limit_mib > 0 ? " (--memory-limit)" : "");

@@ -19,7 +19,7 @@ struct BenchSettings {
   planner::HandModel hand;
   planner::GraspPlanRequest request;  ///< `threads` is per mesh.
   geometry::MeshLoadOptions load;
-  /// Also time an FCL BVH build of each mesh (the `bvh_seconds` baseline).
+  /// Also time an FCL BVH build of each mesh after planning it (the `bvh_seconds` baseline).
   bool measure_bvh{false};
   /// A mesh still running after this long (s) is killed and gets a "timeout" row; 0: none.
   double mesh_timeout{0};

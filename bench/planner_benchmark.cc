@@ -4,6 +4,8 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <map>
 #include <string>
 
@@ -78,6 +80,37 @@ void BM_RankingStage(benchmark::State& state) {
   state.counters["candidates_ranked"] = static_cast<double>(ranked);
 }
 BENCHMARK(BM_RankingStage)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+// Baseline for the cost per candidate: one 6×6 self-adjoint eigen-solve (eigenvectors
+// included), the least a candidate ranked by a stiffness eigenvalue costs.
+void BM_BareEigenSolve6x6(benchmark::State& state) {
+  using Matrix6d = Eigen::Matrix<double, 6, 6>;
+  const Matrix6d A = Matrix6d::Random();
+  const Matrix6d H = A * A.transpose() + Matrix6d::Identity();
+  Eigen::SelfAdjointEigenSolver<Matrix6d> solver;
+  for (auto _ : state) benchmark::DoNotOptimize(solver.compute(H));
+}
+BENCHMARK(BM_BareEigenSolve6x6);
+
+// Candidate generation per grasp, on one thread: the generate and rank stages (propose,
+// slide to equilibrium, balance the forces, fit the fingers, rank) by the planner's stage
+// clock, over the candidates they produced.
+void BM_CandidateGenerationPerGrasp(benchmark::State& state) {
+  const geometry::LoadedMesh loaded = geometry::LoadMesh(kMesh);
+  planner::HandModel hand;
+  hand.fingers = static_cast<int>(state.range(0));
+  planner::GraspPlanRequest request;
+  request.max_candidates = 10000;
+  request.threads = 1;
+  for (auto _ : state) {
+    const planner::GraspPlanResult result = planner::PlanGrasps(loaded.mesh, hand, request);
+    const double ranked = static_cast<double>(std::max<long>(1, result.stats.candidates_ranked));
+    state.SetIterationTime((StageSeconds(result, "generate") + StageSeconds(result, "rank")) / ranked);
+  }
+}
+// A fixed count: the manual time (µs per candidate) is far below the plan's own, so Google
+// Benchmark's time-based count would run thousands of plans.
+BENCHMARK(BM_CandidateGenerationPerGrasp)->Arg(3)->Arg(4)->UseManualTime()->Iterations(3)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -205,6 +205,24 @@ check_bad "fingers" "$data" --fingers 0
 check_bad "jobs" "$data" --jobs 0
 check_bad "DATASET is required"
 
+# On a terminal (script(1) gives one): a progress bar with the time left on stderr; with a
+# pipe, none.
+if command -v script >/dev/null; then
+  script -qec "'$bench' '$data' --candidates 400 --top 3 --threads 1 --out '$tmp/tty.csv'" /dev/null >"$tmp/tty.out" 2>&1
+  if grep -q "grasp-bench \[#" "$tmp/tty.out" && grep -q "left" "$tmp/tty.out" && grep -q "6/6 100%" "$tmp/tty.out"; then
+    ok
+  else
+    fail "progress bar on a terminal: $(tr '\r' '\n' <"$tmp/tty.out" | tail -5)"
+  fi
+else
+  fail "script(1) (bsdutils) is missing: cannot test the progress bar"
+fi
+if [ "$(run "$data" --candidates 400 --top 3 --threads 1 --out "$tmp/pipe.csv")" -eq 0 ] && ! grep -q "grasp-bench \[" "$tmp/err"; then
+  ok
+else
+  fail "no progress bar on a pipe: $(cat "$tmp/err")"
+fi
+
 if [ "$(run --help)" -eq 0 ] && grep -q -- "--resume" "$tmp/out" && grep -q -- "--shard" "$tmp/out" \
    && grep -q -- "--tip-radius" "$tmp/out" && grep -q "merge" "$tmp/out"; then
   ok
