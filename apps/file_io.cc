@@ -25,6 +25,18 @@ std::string ReadTextFile(const std::string& path) {
   return text.str();
 }
 
+void CheckOutputPath(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (path.empty()) throw std::invalid_argument("an output path is empty");
+  if (fs::is_directory(target, ec)) throw std::invalid_argument(path + ": is a directory, not an output file");
+  if (!fs::is_directory(dir, ec)) throw std::invalid_argument(path + ": the directory " + dir.string() + " does not exist");
+  if (access(dir.c_str(), W_OK | X_OK) != 0)
+    throw std::invalid_argument(path + ": cannot write in " + dir.string() + ": " + std::strerror(errno));
+}
+
 void WriteFileAtomically(const std::string& path, const std::string& text) {
   namespace fs = std::filesystem;
   const fs::path target(path);

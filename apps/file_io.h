@@ -11,6 +11,11 @@ namespace grasp::io {
 /// @throws std::invalid_argument naming the path when it is a directory or unreadable.
 std::string ReadTextFile(const std::string& path);
 
+/// Checks, before any work, that an output file can be written at `path`: its directory
+/// exists and is writable, and `path` is not a directory.
+/// @throws std::invalid_argument naming the path and the problem (bad input: exit 2).
+void CheckOutputPath(const std::string& path);
+
 /// Writes `text` to `path` atomically (a temporary file in the same directory, flushed,
 /// then renamed over `path`). On failure the old file, if any, is left untouched and the
 /// temporary file is removed.

@@ -197,8 +197,14 @@ int main(int argc, char** argv) {
   if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-bench")) return *code;
 
   return grasp::io::RunTool("grasp-bench", [&]() -> int {
-    if (merge->parsed()) return Merge(merge_inputs, merge_out, merge_json);
+    if (merge->parsed()) {
+      grasp::io::CheckOutputPath(merge_out);
+      if (!merge_json.empty()) grasp::io::CheckOutputPath(merge_json);
+      return Merge(merge_inputs, merge_out, merge_json);
+    }
     if (dataset_path.empty()) throw std::invalid_argument("a DATASET is required (a directory, a list or a mesh)");
+    grasp::io::CheckOutputPath(out);
+    if (!json_path.empty()) grasp::io::CheckOutputPath(json_path);  // now, not after hours of planning
     grasp::io::BenchSettings settings;
     settings.hand = grasp::io::MakeHand(plan);
     settings.request = grasp::io::MakeRequest(plan);

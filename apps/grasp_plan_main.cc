@@ -52,6 +52,8 @@ int main(int argc, char** argv) {
 
   const bool show_progress = !quiet && isatty(STDERR_FILENO);
   return grasp::io::RunTool("grasp-plan", [&]() -> int {
+    if (!output_path.empty()) grasp::io::CheckOutputPath(output_path);
+    if (!scene_path.empty()) grasp::io::CheckOutputPath(scene_path);
     const HandModel hand = grasp::io::MakeHand(plan);
     grasp::planner::GraspPlanRequest request = grasp::io::MakeRequest(plan);
     if (show_progress) {

@@ -204,6 +204,12 @@ check_bad "expected K/N" "$data" --shard 3/2
 check_bad "fingers" "$data" --fingers 0
 check_bad "jobs" "$data" --jobs 0
 check_bad "DATASET is required"
+check_bad "missing-dir does not exist" "$data" --json "$tmp/missing-dir/r.json"
+if [ "$(run "$data" --out "$tmp/missing-dir/r.csv")" -eq 2 ] && grep -q "missing-dir does not exist" "$tmp/err"; then
+  ok
+else
+  fail "--out in a missing directory: $(cat "$tmp/err")"
+fi
 
 # On a terminal (script(1) gives one): a progress bar with the time left on stderr; with a
 # pipe, none.

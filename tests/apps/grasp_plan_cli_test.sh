@@ -122,7 +122,10 @@ for c in "$tmp/absent.obj|absent.obj" \
          "$mesh --hand $tmp/type.json|type.json: fingers: expected a number" \
          "$mesh --no-such-flag|no-such-flag" \
          "$mesh --units furlong|furlong" \
-         "$mesh --units mm --scale 2|excludes"; do
+         "$mesh --units mm --scale 2|excludes" \
+         "$mesh --scale 0|scale 0 must be positive" \
+         "$mesh --export-scene $tmp/missing-dir/s.glb|does not exist" \
+         "$mesh --export-scene $tmp|is a directory"; do
   rm -f "$tmp/bad.json"
   # shellcheck disable=SC2086
   code=$(run ${c%%|*} -o "$tmp/bad.json")
@@ -133,6 +136,14 @@ for c in "$tmp/absent.obj|absent.obj" \
     fail "bad input '${c%%|*}': exit $code, $(cat "$tmp/err")"
   fi
 done
+
+# An output into a directory that does not exist is refused before planning.
+if [ "$(run "$mesh" -o "$tmp/missing-dir/plan.json")" -eq 2 ] && grep -q "missing-dir does not exist" "$tmp/err" \
+   && [ ! -s "$tmp/out" ]; then
+  ok
+else
+  fail "output in a missing directory: $(cat "$tmp/err")"
+fi
 
 # No grasp: exit 3 with the reason, and the plan still written (status no_grasp).
 if [ "$(run "$mesh" --span 0.03 -o "$tmp/none.json")" -eq 3 ] && grep -q "no equilibrium grasp found" "$tmp/err" \
