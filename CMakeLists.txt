@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRASP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(GRASP_WERROR "Treat compiler warnings as errors" OFF)
+option(GRASP_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(GRASP_WERROR)
@@ -39,6 +40,10 @@ if(GRASP_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(GRASP_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(GRASP_BUILD_BENCHMARKS)

@@ -136,7 +136,7 @@ json ModelToJson(const stability::ModelAnalysis& m, double grip_force) {
 }
 
 std::string Num(double x, int precision = 6) {
-  if (!std::isfinite(x)) return x < 0 ? "-inf" : (x > 0 ? "inf" : "nan");
+  if (!std::isfinite(x)) return "undefined";  // text output never prints nan or inf
   std::ostringstream out;
   out << std::setprecision(precision) << x;
   return out.str();
@@ -161,7 +161,8 @@ void FormatModel(std::ostringstream& out, const char* title, const stability::Mo
   } else {
     out << "  H is not finite: a slip margin of Eq. 21 is exactly zero\n";
   }
-  out << "  ranking value λ_min(H_L): " << Num(m.ranking_value) << " N/m"
+  out << "  ranking value λ_min(H_L): "
+      << (std::isfinite(m.ranking_value) ? Num(m.ranking_value) + " N/m" : "none (a contact slips: Eq. 21 fails)")
       << (m.modes.spin_mode_excluded ? " (spin about the grasp axis excluded)" : "") << "\n";
   out << "  stable (H ≻ 0): " << (m.stable ? "yes" : "no");
   if (m.modes.spin_mode_excluded) {

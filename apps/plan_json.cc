@@ -23,7 +23,7 @@ planner::HandModel ParseHandJson(const std::string& text, const std::string& sou
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e999
     Fail(source, "", std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) Fail(source, "", "expected a JSON object at the top level, got " + TypeName(j));
@@ -194,7 +194,7 @@ namespace {
 std::string Fixed(double x) {
   std::ostringstream o;
   if (std::isfinite(x)) o << std::fixed << std::setprecision(3) << x;
-  else o << "-inf";
+  else o << "none";  // a slipping contact: no ranking value (never "inf" in the output)
   return o.str();
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <numeric>
 #include <queue>
@@ -149,7 +150,13 @@ MeshReport OrientAndValidate(TriangleMesh* mesh) {
     }
   }
 
-  if (r.watertight && r.orientable) {
+  // A closed surface can still enclose no volume (a sheet and its reverse, found by
+  // fuzz_mesh_import): the volume centroid would be 0/0.
+  double six_volume = 0.0;
+  for (double v : signed_volume) six_volume += std::abs(v);
+  const double diagonal = r.bounds.isEmpty() ? 0.0 : r.bounds.diagonal().norm();
+  const bool encloses_volume = six_volume > 1e-9 * diagonal * diagonal * diagonal;
+  if (r.watertight && r.orientable && encloses_volume) {
     r.mass = CalcMassProperties(*mesh);
     r.centroid = r.mass->centroid;
     r.centroid_is_volumetric = true;
@@ -159,7 +166,11 @@ MeshReport OrientAndValidate(TriangleMesh* mesh) {
       const Eigen::Vector3d a = mesh->Corner(f, 0), b = mesh->Corner(f, 1), c = mesh->Corner(f, 2);
       weighted += 0.5 * (b - a).cross(c - a).norm() * (a + b + c) / 3.0;
     }
-    r.centroid = weighted / r.surface_area;
+    r.centroid = r.surface_area > 0 ? Eigen::Vector3d(weighted / r.surface_area)
+                                    : (r.bounds.isEmpty() ? Eigen::Vector3d(Eigen::Vector3d::Zero()) : Eigen::Vector3d(r.bounds.center()));
+    if (r.watertight && r.orientable)
+      r.warnings.push_back("closed but encloses no volume (a double-sided sheet?); volume and inertia are "
+                           "undefined, the centroid is the area-weighted surface centroid");
   }
 
   if (r.boundary_edges > 0) {

@@ -266,11 +266,12 @@ std::vector<ContactSet> MergeParallelPairs(const std::vector<ContactSite>& sites
       if (sites[a1].nhat_C.dot(sites[a2].nhat_C) < cos_loose) continue;
       if (!CentresCompatible(centre(a1), centre(a2), hand)) continue;
       const Eigen::Vector3d mid = 0.5 * (sites[b1].p_OC + sites[b2].p_OC);
+      const Eigen::Vector3d& n_far = sites[b1].nhat_C;  // (a lambda may not capture b1 before C++20)
       int best = -1;
       double best_d2 = 1e300;
       grid.ForEachWithin(mid, search_radius, [&](int k, double d2) {
         const int s = usable[k];
-        if (d2 < best_d2 && sites[s].nhat_C.dot(sites[b1].nhat_C) >= cos_loose) {
+        if (d2 < best_d2 && sites[s].nhat_C.dot(n_far) >= cos_loose) {
           best = s;
           best_d2 = d2;
         }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages this project builds with, skipping those present.
-# Usage: scripts/install-deps.sh
+# Usage: scripts/install-deps.sh [--fuzz]   (--fuzz: also clang and libFuzzer, scripts/fuzz.sh)
 set -euo pipefail
 
 packages=(
@@ -15,6 +15,13 @@ packages=(
   jq                     # JSON checks in the command-line tests (tests/apps/*.sh)
 )
 # OpenMP comes with g++ (libgomp), part of build-essential.
+if [ "${1:-}" = "--fuzz" ]; then
+  packages+=(
+    clang-14               # the libFuzzer targets (tests/fuzz) are built with clang
+    libclang-rt-14-dev     # libFuzzer and clang's sanitizer runtimes
+    libomp-14-dev          # OpenMP for clang (the planner library)
+  )
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -72,3 +72,11 @@ add_test(NAME install_consumer
 # Test helper: finer copies of a mesh for the large-mesh benchmarks (BENCHMARKS.md).
 add_executable(subdivide-mesh tools/subdivide_mesh.cc)
 target_link_libraries(subdivide-mesh PRIVATE grasp::geometry)
+
+# The fuzz targets' seed corpora and past findings, replayed without libFuzzer (any
+# compiler): an input that once crashed stays a test (scripts/fuzz.sh runs the fuzzers).
+foreach(target grasp_json hand_json mesh_import)
+  add_executable(fuzz_${target}_replay fuzz/fuzz_${target}.cc fuzz/replay_main.cc)
+  target_link_libraries(fuzz_${target}_replay PRIVATE grasp::io)
+  add_test(NAME fuzz_${target}_corpus COMMAND fuzz_${target}_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
+endforeach()

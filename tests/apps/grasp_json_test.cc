@@ -149,6 +149,10 @@ TEST(GraspJsonTest, SlipUnstableGraspIsReportedWithoutInfinity) {
   const std::string text = out.dump();
   EXPECT_EQ(text.find("inf"), std::string::npos);
   EXPECT_EQ(text.find("NaN"), std::string::npos);
+  // Nor the text for a reader (found by fuzz_grasp_json: it printed "-inf").
+  const std::string readable = FormatAnalysis(stability::AnalyzeGrasp(contacts, Eigen::Vector3d::Zero()));
+  EXPECT_EQ(readable.find("inf"), std::string::npos);
+  EXPECT_THAT(readable, HasSubstr("ranking value λ_min(H_L): none (a contact slips: Eq. 21 fails)"));
 }
 
 TEST(GraspJsonTest, BundledExamplesParse) {

@@ -87,6 +87,10 @@ TEST(MeshLoaderTest, DegenerateFacesAreDroppedAndCounted) {
   EXPECT_THAT(m.report.warnings, Contains(HasSubstr("2 degenerate faces")));
 }
 
+const std::string kAssertOff("OFF\n4 4 6\n0 0 0\n0.05 0 0\n0 0.05 0\n0 0 0.05\n3 0 \x01\0\0\0\0\0\x10" "21 3\n"
+                             "3 0 3 2\n3 1 2 3\n",
+                             75);
+
 TEST(MeshLoaderTest, BadFilesAreNamedErrors) {
   TempDir dir;
   std::filesystem::create_directories(dir.Path("folder.obj"));
@@ -106,11 +110,16 @@ TEST(MeshLoaderTest, BadFilesAreNamedErrors) {
       {"garbage ply", dir.Write("bad.ply", "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n"), "bad.ply: "},
       {"only lines", dir.Write("lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nl 2 3\n"), "no triangles"},
       {"all degenerate", dir.Write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"), "every face is degenerate"},
+      // An OFF face whose vertex count is garbage fails one of assimp's own asserts, which
+      // aborted the process until mesh_loader.cc replaced its handler (fuzz_mesh_import).
+      {"assimp assert", dir.Write("assert.off", kAssertOff), "assert.off: cannot import: assimp's check failed"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     EXPECT_THAT([&] { LoadMesh(c.path); }, ThrowsMessage<std::invalid_argument>(HasSubstr(c.message)));
   }
+  EXPECT_THAT([&] { LoadMeshFromMemory(kAssertOff.data(), kAssertOff.size(), "off", "memory.off"); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("memory.off: cannot import: assimp's check failed")));
   EXPECT_THAT([&] { LoadMesh(dir.Write("ok.obj", CubeObj(0.1)), {-1.0}); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("scale -1 must be positive")));
 }

@@ -100,6 +100,23 @@ TEST(MeshValidationTest, OpenMeshUsesTheAreaWeightedCentroidAndWarns) {
   EXPECT_THAT(r.warnings, Contains(HasSubstr("open mesh: 3 boundary edges")));
 }
 
+TEST(MeshValidationTest, ClosedSheetWithoutVolumeHasAFiniteSurfaceCentroid) {
+  // A triangle and its reverse: every edge has two faces (watertight), but no volume, so
+  // the volume centroid would be 0/0 (found by fuzz_mesh_import).
+  TriangleMesh sheet;
+  sheet.V.resize(3, 3);
+  sheet.V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+  sheet.F.resize(2, 3);
+  sheet.F << 0, 1, 2, 0, 2, 1;
+  const MeshReport r = OrientAndValidate(&sheet);
+  EXPECT_TRUE(r.watertight);
+  EXPECT_FALSE(r.mass.has_value());
+  EXPECT_FALSE(r.centroid_is_volumetric);
+  EXPECT_TRUE(r.centroid.allFinite());
+  EXPECT_NEAR((r.centroid - Vector3d(1.0 / 3, 1.0 / 3, 0)).norm(), 0.0, 1e-12);
+  EXPECT_THAT(r.warnings, Contains(HasSubstr("encloses no volume")));
+}
+
 TEST(MeshValidationTest, NonManifoldEdgesComponentsAndNonOrientableSurfacesAreReported) {
   // Case: a fin on a box edge: three faces on one edge.
   TriangleMesh box = MakeBox(Vector3d(1, 1, 1));
