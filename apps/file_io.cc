@@ -1,5 +1,7 @@
 #include "apps/file_io.h"
 
+#include <pthread.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -37,8 +39,33 @@ void CheckOutputPath(const std::string& path) {
     throw std::invalid_argument(path + ": cannot write in " + dir.string() + ": " + std::strerror(errno));
 }
 
+namespace {
+
+/// Holds SIGINT, SIGTERM and SIGHUP back while it lives (this thread), so that Ctrl-C
+/// during a write takes effect after the rename or the clean-up: never a stray temporary.
+class InterruptsHeld {
+ public:
+  InterruptsHeld() {
+    sigset_t held;
+    sigemptyset(&held);
+    sigaddset(&held, SIGINT);
+    sigaddset(&held, SIGTERM);
+    sigaddset(&held, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &held, &saved_);
+  }
+  ~InterruptsHeld() { pthread_sigmask(SIG_SETMASK, &saved_, nullptr); }
+  InterruptsHeld(const InterruptsHeld&) = delete;
+  InterruptsHeld& operator=(const InterruptsHeld&) = delete;
+
+ private:
+  sigset_t saved_;
+};
+
+}  // namespace
+
 void WriteFileAtomically(const std::string& path, const std::string& text) {
   namespace fs = std::filesystem;
+  const InterruptsHeld held;
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::string pattern = (dir / ("." + target.filename().string() + ".tmp.XXXXXX")).string();

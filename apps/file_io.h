@@ -18,7 +18,8 @@ void CheckOutputPath(const std::string& path);
 
 /// Writes `text` to `path` atomically (a temporary file in the same directory, flushed,
 /// then renamed over `path`). On failure the old file, if any, is left untouched and the
-/// temporary file is removed.
+/// temporary file is removed. SIGINT, SIGTERM and SIGHUP are held back until it is done,
+/// so an interrupt leaves the old file or the new one, never a partial one or a temporary.
 /// @throws std::runtime_error naming the path.
 void WriteFileAtomically(const std::string& path, const std::string& text);
 

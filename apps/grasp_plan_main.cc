@@ -4,7 +4,14 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <condition_variable>
+#include <cstdlib>
 #include <iostream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
 
 #include "apps/command_line.h"
 #include "apps/file_io.h"
@@ -16,6 +23,79 @@
 namespace {
 
 constexpr int kExitNoGrasp = 3;
+
+/// A load and plan, done here or on a worker thread.
+struct Run {
+  grasp::geometry::LoadedMesh loaded;
+  grasp::planner::GraspPlanResult result;
+  std::exception_ptr error;
+  bool done{false};
+  bool abandoned{false};  ///< the time limit passed first: `result` is a stand-in.
+  std::string stage{"loading the mesh"};
+  std::mutex mutex;
+  std::condition_variable finished;
+};
+
+std::shared_ptr<Run> LoadAndPlan(const std::string& path, const grasp::geometry::MeshLoadOptions& load,
+                                 const grasp::planner::HandModel& hand, grasp::planner::GraspPlanRequest request,
+                                 bool show_progress, const std::shared_ptr<Run>& into = nullptr,
+                                 std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now()) {
+  const std::shared_ptr<Run> run = into ? into : std::make_shared<Run>();
+  std::weak_ptr<Run> weak = run;
+  request.on_stage = [weak, show_progress](const std::string& stage) {
+    if (const std::shared_ptr<Run> r = weak.lock()) {
+      const std::lock_guard<std::mutex> lock(r->mutex);
+      r->stage = stage == "prepare" ? "preparing the mesh" : "in stage " + stage;
+    }
+    if (show_progress) std::cerr << "\rgrasp-plan: " << stage << "...      " << std::flush;
+  };
+  if (request.time_limit > 0)  // the limit covers loading too
+    request.deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                   std::chrono::duration<double>(request.time_limit));
+  run->loaded = grasp::geometry::LoadMesh(path, load);
+  run->result = grasp::planner::PlanGrasps(run->loaded.mesh, hand, request);
+  return run;
+}
+
+/// With --time-limit T the whole run (load and plan) gets T seconds: the planner ranks what
+/// it has found by then, and checks the limit between and inside its stages, but loading
+/// and the FCL BVH build cannot be interrupted. So the work runs on a thread, and if it
+/// has not finished by T + a grace of 0.5 s + 10 %, the result is "no grasp: time limit
+/// reached while <stage>" and the process ends without waiting for it.
+std::shared_ptr<Run> RunWithTimeLimit(const std::string& path, const grasp::geometry::MeshLoadOptions& load,
+                                      const grasp::planner::HandModel& hand,
+                                      const grasp::planner::GraspPlanRequest& request, double seconds,
+                                      bool show_progress) {
+  const auto start = std::chrono::steady_clock::now();
+  auto run = std::make_shared<Run>();
+  std::thread([run, path, load, hand, request, show_progress, start]() {
+    try {
+      LoadAndPlan(path, load, hand, request, show_progress, run, start);
+    } catch (...) {
+      run->error = std::current_exception();
+    }
+    const std::lock_guard<std::mutex> lock(run->mutex);
+    run->done = true;
+    run->finished.notify_all();
+  }).detach();
+  const auto hard_stop = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                     std::chrono::duration<double>(seconds * 1.1 + 0.5));
+  std::unique_lock<std::mutex> lock(run->mutex);
+  if (run->finished.wait_until(lock, hard_stop, [&] { return run->done; })) {
+    if (run->error) std::rethrow_exception(run->error);
+    return run;
+  }
+  // The worker keeps `run` alive; the caller gets a stand-in and ends the process.
+  auto stand_in = std::make_shared<Run>();
+  stand_in->abandoned = true;
+  stand_in->result.status = grasp::planner::GraspPlanStatus::kNoGrasp;
+  stand_in->result.stats.time_limit_reached = true;
+  std::ostringstream message;
+  message << "time limit (" << seconds << " s) reached while " << run->stage
+          << " (loading and the collision-model build cannot be interrupted)";
+  stand_in->result.message = message.str();
+  return stand_in;
+}
 
 /// The assimp exporter id for a scene file's extension.
 std::string SceneFormatFor(const std::string& path) {
@@ -56,15 +136,14 @@ int main(int argc, char** argv) {
     if (!scene_path.empty()) grasp::io::CheckOutputPath(scene_path);
     const HandModel hand = grasp::io::MakeHand(plan);
     grasp::planner::GraspPlanRequest request = grasp::io::MakeRequest(plan);
-    if (show_progress) {
-      request.on_stage = [](const std::string& stage) { std::cerr << "\rgrasp-plan: " << stage << "...      " << std::flush; };
-    }
-
     const std::string scene_format = scene_path.empty() ? "" : SceneFormatFor(scene_path);
     const grasp::geometry::MeshLoadOptions load = grasp::io::MakeLoadOptions(plan);
     if (show_progress) std::cerr << "grasp-plan: loading " << mesh_path << std::flush;
-    const grasp::geometry::LoadedMesh loaded = grasp::geometry::LoadMesh(mesh_path, load);
-    const grasp::planner::GraspPlanResult result = grasp::planner::PlanGrasps(loaded.mesh, hand, request);
+    const std::shared_ptr<Run> run =
+        plan.time_limit > 0 ? RunWithTimeLimit(mesh_path, load, hand, request, plan.time_limit, show_progress)
+                            : LoadAndPlan(mesh_path, load, hand, request, show_progress);
+    const grasp::geometry::LoadedMesh& loaded = run->loaded;
+    const grasp::planner::GraspPlanResult& result = run->result;
     if (show_progress) std::cerr << "\r" << std::string(40, ' ') << "\r";
     for (const std::string& w : loaded.report.warnings) std::cerr << "grasp-plan: warning: " << mesh_path << ": " << w << "\n";
     for (const std::string& w : result.mesh_report.warnings)
@@ -73,7 +152,7 @@ int main(int argc, char** argv) {
     const grasp::io::PlannedMeshInfo info{mesh_path, load.scale_to_m, static_cast<long>(loaded.mesh.num_faces())};
     const std::string document = format == "csv" ? grasp::io::PlanToCsv(result)
                                                  : grasp::io::PlanToJson(result, info, hand, request).dump(2) + "\n";
-    if (!scene_path.empty()) {
+    if (!scene_path.empty() && !run->abandoned) {
       std::vector<grasp::geometry::SceneFinger> fingers;
       for (std::size_t g = 0; g < result.grasps.size(); ++g)
         for (std::size_t i = 0; i < result.grasps[g].contacts.size(); ++i)
@@ -91,6 +170,13 @@ int main(int argc, char** argv) {
     }
     if (!result.is_success()) {
       std::cerr << "grasp-plan: " << mesh_path << ": " << result.message << "\n";
+      if (run->abandoned) {
+        // The worker is still loading or preparing: end the process here, without
+        // waiting for it or destroying what it uses.
+        std::cout << std::flush;
+        std::cerr << std::flush;
+        std::_Exit(kExitNoGrasp);
+      }
       return kExitNoGrasp;
     }
     return 0;

@@ -1,5 +1,7 @@
 #include "planner/grasp_planner.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <omp.h>
 
 #include <algorithm>
@@ -370,6 +372,17 @@ std::optional<std::string> FinalClearance(const Placement& placement, const geom
   return std::nullopt;
 }
 
+/// The smallest extent of the vertices along the principal axes of their scatter (m): an
+/// object this wide along each axis is too wide for a hand whose span is smaller.
+double SmallestPrincipalExtent(const geometry::TriangleMesh& mesh) {
+  if (mesh.num_vertices() == 0) return 0;
+  const Eigen::Vector3d mean = mesh.V.colwise().mean().transpose();
+  const Eigen::MatrixX3d centred = mesh.V.rowwise() - mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(centred.transpose() * centred);
+  const Eigen::MatrixX3d along = centred * axes.eigenvectors();
+  return (along.colwise().maxCoeff() - along.colwise().minCoeff()).minCoeff();
+}
+
 /// How far from balancing a set's normals may be to be proposed: three times the tilt the
 /// force balance allows, since refinement on the surface closes most of the gap (measured
 /// on YCB meshes: looser adds proposals that refinement rejects, not grasps).
@@ -407,7 +420,9 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
   const ThreadScope threads(request.threads);
   const Clock::time_point t_start = Clock::now();
   std::optional<Clock::time_point> deadline;
-  if (request.time_limit > 0)
+  if (request.deadline)
+    deadline = *request.deadline;
+  else if (request.time_limit > 0)
     deadline = t_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit));
   GraspPlanResult result;
   GraspPlanStats& stats = result.stats;
@@ -468,6 +483,20 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
   const geometry::CurvatureEstimator& curvature = *curvature_storage;
   const geometry::ClearanceChecker& clearance = *clearance_storage;
   stats.seconds.emplace_back("prepare", SecondsSince(t0));
+  // The time limit is checked between stages and inside the later ones; the FCL BVH build
+  // of the prepare stage cannot be interrupted (about 5.6 µs per triangle, BENCHMARKS.md).
+  auto out_of_time = [&](const char* during) {
+    if (!deadline || Clock::now() <= *deadline) return false;
+    stats.time_limit_reached = true;
+    result.status = GraspPlanStatus::kNoGrasp;
+    std::ostringstream msg;
+    msg << "time limit (" << request.time_limit << " s) reached " << during << " (" << mesh.num_faces()
+        << " triangles)";
+    result.message = msg.str();
+    stats.seconds.emplace_back("total", SecondsSince(t_start));
+    return true;
+  };
+  if (out_of_time("while preparing the mesh")) return result;
 
   // Stage 2: contact sites; everything that depends on one point is decided here.
   stage("sites");
@@ -476,8 +505,17 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
   // into a plane: the per-site test leaves room for that, the final test checks as placed.
   const double site_delta =
       std::max(0.0, request.penetration_tolerance - hand.tip_radius * (1 - std::cos(max_tilt)));
-  const std::vector<ContactSite> sites =
-      PrepareContactSites(points, SiteTools{mesh, query, curvature, clearance}, hand, site_delta);
+  // In blocks, so that the time limit is checked every few hundred sites.
+  std::vector<ContactSite> sites;
+  constexpr std::size_t kSiteBlock = 256;
+  for (std::size_t begin = 0; begin < points.size(); begin += kSiteBlock) {
+    const std::vector<geometry::SurfaceSample> block(points.begin() + static_cast<long>(begin),
+                                                     points.begin() + static_cast<long>(std::min(points.size(), begin + kSiteBlock)));
+    const std::vector<ContactSite> done =
+        PrepareContactSites(block, SiteTools{mesh, query, curvature, clearance}, hand, site_delta);
+    sites.insert(sites.end(), done.begin(), done.end());
+    if (out_of_time("while preparing the contact sites")) return result;
+  }
   stats.sites_sampled = static_cast<int>(sites.size());
   {
     std::array<int, kSiteRejectionCount> count{};
@@ -677,6 +715,10 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& input, const HandModel&
     if (stats.time_limit_reached) msg << " in the time limit (" << request.time_limit << " s)";
     msg << ": " << stats.sites_usable << " usable contact sites, " << stats.proposals << " contact sets proposed";
     for (const auto& [reason, count] : rejected) msg << ", " << count << " " << reason;
+    const double extent = SmallestPrincipalExtent(mesh);
+    if (extent > hand.max_span)
+      msg << "; the object spans at least " << extent << " m along each of its principal axes, more than the hand's span ("
+          << hand.max_span << " m)";
     result.message = msg.str();
   } else {
     result.status = GraspPlanStatus::kSuccess;

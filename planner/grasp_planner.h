@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -36,6 +37,9 @@ struct GraspPlanRequest {
   /// Wall-clock limit (s); 0 for none. Sampling stops at it, and the candidates found so
   /// far are ranked.
   double time_limit{0};
+  /// When set, the time limit ends here instead of time_limit after PlanGrasps() starts: a
+  /// caller whose limit covers work before planning (loading the mesh) passes its own end.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
   /// Spacing of the contact sites (m); 0 chooses sqrt(area / target_sites), at least half
   /// the fingertip radius.
   double site_spacing{0};

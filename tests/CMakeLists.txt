@@ -61,7 +61,8 @@ endfunction()
 grasp_add_planner_test(grasp_planner_test planner/grasp_planner_test.cc)
 add_test(NAME grasp_plan_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_plan_cli_test.sh
-                 $<TARGET_FILE:grasp-plan> $<TARGET_FILE:grasp-stability> ${PROJECT_SOURCE_DIR})
+                 $<TARGET_FILE:grasp-plan> $<TARGET_FILE:grasp-stability> ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:subdivide-mesh>)
 add_test(NAME grasp_bench_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_bench_cli_test.sh
                  $<TARGET_FILE:grasp-bench> $<TARGET_FILE:grasp-plan> ${PROJECT_SOURCE_DIR}

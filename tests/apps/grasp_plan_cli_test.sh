@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # CLI contract of grasp-plan: the table and the JSON, grasps fed back to grasp-stability give
 # the same numbers, determinism across threads, exit codes, and no output file on error.
-# Usage: grasp_plan_cli_test.sh GRASP_PLAN GRASP_STABILITY SOURCE_DIR
+# Usage: grasp_plan_cli_test.sh GRASP_PLAN GRASP_STABILITY SOURCE_DIR SUBDIVIDE_MESH
 set -u
 # shellcheck source=tests/apps/cli_harness.sh
 source "$(dirname "$0")/cli_harness.sh"
 plan=$1
 stability=$2
 src=$3
+subdivide=$4
 mesh=$src/meshes/ycb_006_mustard_bottle.obj
 bin=$plan
 
@@ -143,6 +144,38 @@ if [ "$(run "$mesh" -o "$tmp/missing-dir/plan.json")" -eq 2 ] && grep -q "missin
   ok
 else
   fail "output in a missing directory: $(cat "$tmp/err")"
+fi
+
+# --time-limit covers the whole run: on a 262k-triangle mesh (whose collision model alone
+# takes longer than the limit to build) it stops at the limit plus its grace of 0.5 s + 10 %,
+# with exit 3 and the stage it was in, and the plan written.
+"$subdivide" "$mesh" "$tmp/large.ply" 2 >/dev/null
+start=$(date +%s%N)
+code=$(run "$tmp/large.ply" --time-limit 0.3 -o "$tmp/limited.json")
+elapsed_ms=$((($(date +%s%N) - start) / 1000000))
+if [ "$code" -eq 3 ] && [ "$elapsed_ms" -lt 1500 ] && grep -q "time limit (0.3 s) reached while" "$tmp/err" \
+   && jq -e '.status == "no_grasp" and .stats.time_limit_reached and (.message | test("time limit"))' \
+        "$tmp/limited.json" >/dev/null; then
+  ok
+else
+  fail "time limit on a large mesh: exit $code after $elapsed_ms ms: $(cat "$tmp/err")"
+fi
+
+# SIGINT mid-run (on the large mesh, while it prepares): the old output stays as it was and
+# no temporary file is left beside it.
+echo '{"old": true}' >"$tmp/keep-int.json"
+# (env --default-signal: a background job of a script starts with SIGINT ignored.)
+env --default-signal=INT "$plan" "$tmp/large.ply" -q -o "$tmp/keep-int.json" >/dev/null 2>&1 &
+pid=$!
+sleep 0.5
+kill -INT "$pid"
+wait "$pid"
+code=$?
+if [ "$code" -eq 130 ] && [ "$(cat "$tmp/keep-int.json")" = '{"old": true}' ] \
+   && [ -z "$(find "$tmp" -name '.keep-int.json.tmp.*')" ]; then
+  ok
+else
+  fail "SIGINT mid-run: exit $code, $(cat "$tmp/keep-int.json" | head -c 80)"
 fi
 
 # No grasp: exit 3 with the reason, and the plan still written (status no_grasp).

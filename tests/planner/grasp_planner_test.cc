@@ -285,6 +285,34 @@ TEST(GraspPlannerTest, ReportsWhyNothingWasFound) {
   EXPECT_TRUE(result.grasps.empty());
 }
 
+TEST(GraspPlannerTest, AnObjectWiderThanTheSpanHasNoGraspAndSaysSo) {
+  // A 40 cm cube against a 25 cm span: every antipodal pair is 40 cm apart.
+  const TriangleMesh crate = geometry::testing::MakeBox(Vector3d(0.2, 0.2, 0.2));
+  const GraspPlanResult result = PlanGrasps(crate, HandModel{});
+  EXPECT_EQ(result.status, GraspPlanStatus::kNoGrasp);
+  EXPECT_THAT(result.message, HasSubstr("the object spans at least 0.4 m along each of its principal axes, more than the hand's span (0.25 m)"));
+  HandModel wide;
+  wide.max_span = 0.6;
+  EXPECT_TRUE(PlanGrasps(crate, wide).is_success());
+}
+
+TEST(GraspPlannerTest, TimeLimitEndsTheRunWithItsStage) {
+  const TriangleMesh box = geometry::testing::MakeBox(Vector3d(0.03, 0.04, 0.05));
+  GraspPlanRequest request;
+  request.time_limit = 1e-9;
+  const GraspPlanResult result = PlanGrasps(box, HandModel{}, request);
+  EXPECT_EQ(result.status, GraspPlanStatus::kNoGrasp);
+  EXPECT_TRUE(result.stats.time_limit_reached);
+  EXPECT_THAT(result.message, HasSubstr("time limit (1e-09 s) reached while preparing the mesh"));
+  // A deadline already past (a caller's limit spent before planning) ends it the same way.
+  request = GraspPlanRequest{};
+  request.time_limit = 5;
+  request.deadline = std::chrono::steady_clock::now();
+  const GraspPlanResult late = PlanGrasps(box, HandModel{}, request);
+  EXPECT_TRUE(late.stats.time_limit_reached);
+  EXPECT_THAT(late.message, HasSubstr("time limit (5 s) reached"));
+}
+
 TEST(GraspPlannerTest, RejectsAnInvalidHandNamingTheField) {
   const TriangleMesh box = geometry::testing::MakeBox(Vector3d(0.03, 0.04, 0.05));
   HandModel hand;
