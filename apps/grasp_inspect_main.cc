@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-inspect")) return *code;
   return grasp::io::RunTool("grasp-inspect", [&]() -> int {
     grasp::geometry::MeshLoadOptions options;
+    options.isolate_import = true;  // a file that crashes assimp is bad input, not the end of the tool
     if (!units.empty()) options.scale_to_m = grasp::geometry::MetresPer(grasp::geometry::ParseLengthUnit(units));
     if (scale > 0.0) options.scale_to_m = scale;
     grasp::geometry::LoadedMesh loaded = grasp::geometry::LoadMesh(path, options);

@@ -21,7 +21,10 @@ void AddPlanOptions(CLI::App& app, PlanOptions& o) {
   app.add_option("--table", o.table_z, "a table at z = Z (m, +z up) that fingers must stay above");
   app.add_option("--candidates", o.candidates, "equilibrium candidates to rank (default 20000)");
   app.add_option("--top", o.top, "grasps to report (default 10)");
-  app.add_option("--seed", o.seed, "random seed (default 1); the same seed gives the same output");
+  app.add_option("--seed", o.seed, "random seed >= 0 (default 1); the same seed gives the same output")
+      ->check(CLI::Validator(
+          [](std::string& text) { return text.empty() || text[0] == '-' ? std::string("must be an integer >= 0") : ""; },
+          "INT >= 0"));
   app.add_option("--threads", o.threads, "OpenMP threads (default: all); the output does not depend on it");
   app.add_option("--time-limit", o.time_limit, "wall-clock limit, s (default none)");
   auto* units = app.add_option("--units", o.units, "length unit of the mesh file: m, cm, mm or in (default m)");
@@ -65,6 +68,7 @@ planner::GraspPlanRequest MakeRequest(const PlanOptions& o) {
 
 geometry::MeshLoadOptions MakeLoadOptions(const PlanOptions& o) {
   geometry::MeshLoadOptions load;
+  load.isolate_import = true;  // a file that crashes assimp is bad input, not the end of the tool
   if (!o.units.empty()) load.scale_to_m = geometry::MetresPer(geometry::ParseLengthUnit(o.units));
   if (o.scale) load.scale_to_m = *o.scale;
   return load;

@@ -4,8 +4,17 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstdint>
 #include <cstring>
+#include <functional>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -78,12 +87,19 @@ void CheckOptions(const std::string& name, const MeshLoadOptions& options) {
 
 constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_SortByPType;
 
-LoadedMesh FromScene(const aiScene* scene, const Assimp::Importer& importer,
-                     const std::string& name, const MeshLoadOptions& options) {
+/// The raw triangles of an imported scene (with their node transforms and the scale).
+/// @throws std::invalid_argument naming the file when assimp gave no scene or no meshes.
+Soup SceneToSoup(const aiScene* scene, const Assimp::Importer& importer, const std::string& name,
+                 const MeshLoadOptions& options) {
   if (scene == nullptr) Fail(name, std::string("cannot import: ") + importer.GetErrorString());
   if (scene->mRootNode == nullptr || scene->mNumMeshes == 0) Fail(name, "the scene has no meshes");
   Soup soup;
   CollectNode(*scene, *scene->mRootNode, aiMatrix4x4(), options.scale_to_m, &soup);
+  return soup;
+}
+
+/// Welds and checks the triangles (MakeMesh()) and reports what loading dropped.
+LoadedMesh SoupToMesh(const Soup& soup, const std::string& name) {
   if (soup.faces.empty()) {
     Fail(name, soup.report.points_and_lines > 0
                    ? "the scene has only points or lines, no triangles"
@@ -102,6 +118,137 @@ LoadedMesh FromScene(const aiScene* scene, const Assimp::Importer& importer,
                               " point and line primitives ignored");
   }
   return loaded;
+}
+
+// The child's answer on the pipe: a status byte, then the error text or the soup.
+enum : char { kSoupOk = 0, kSoupError = 1 };
+
+bool WriteAll(int fd, const void* data, std::size_t size) {
+  const char* p = static_cast<const char*>(data);
+  while (size > 0) {
+    const ssize_t n = write(fd, p, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    p += n;
+    size -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+template <typename T>
+bool Take(const std::string& bytes, std::size_t* at, T* out, std::size_t count = 1) {
+  if (bytes.size() - *at < sizeof(T) * count) return false;
+  std::memcpy(static_cast<void*>(out), bytes.data() + *at, sizeof(T) * count);  // fixed-size Eigen vectors are plain doubles/ints
+  *at += sizeof(T) * count;
+  return true;
+}
+
+/// Runs `import` (assimp + SceneToSoup()) in a forked child and returns its soup.
+/// @throws std::invalid_argument naming the file for an import error or a crashed child.
+Soup ImportIsolated(const std::string& name, double timeout, const std::function<Soup()>& import) {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error(name + ": cannot create a pipe: " + std::strerror(errno));
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    throw std::runtime_error(name + ": cannot start the import process: " + std::strerror(errno));
+  }
+  if (pid == 0) {  // the child: import, send, exit without running the parent's cleanup
+    close(fds[0]);
+    std::string message;
+    try {
+      const Soup soup = import();
+      const char status = kSoupOk;
+      const std::uint64_t counts[4] = {static_cast<std::uint64_t>(soup.report.meshes),
+                                       static_cast<std::uint64_t>(soup.report.points_and_lines),
+                                       soup.points.size(), soup.faces.size()};
+      const bool sent = WriteAll(fds[1], &status, 1) && WriteAll(fds[1], counts, sizeof counts) &&
+                        WriteAll(fds[1], soup.points.data(), soup.points.size() * sizeof(Eigen::Vector3d)) &&
+                        WriteAll(fds[1], soup.faces.data(), soup.faces.size() * sizeof(Eigen::Vector3i));
+      _exit(sent ? 0 : 4);
+    } catch (const std::exception& e) {
+      message = e.what();
+    } catch (...) {
+      message = name + ": cannot import: unknown error";
+    }
+    const char status = kSoupError;
+    const std::uint64_t length = message.size();
+    const bool sent = WriteAll(fds[1], &status, 1) && WriteAll(fds[1], &length, sizeof length) &&
+                      WriteAll(fds[1], message.data(), message.size());
+    _exit(sent ? 0 : 4);
+  }
+  close(fds[1]);
+  std::string bytes;
+  char buffer[1 << 16];
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                          std::chrono::duration<double>(timeout));
+  bool timed_out = false;
+  for (;;) {
+    const double left = std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
+    pollfd ready{fds[0], POLLIN, 0};
+    const int polled = left > 0 ? poll(&ready, 1, static_cast<int>(std::ceil(1000 * left))) : 0;
+    if (polled < 0 && errno == EINTR) continue;
+    if (polled == 0) {
+      timed_out = true;
+      kill(pid, SIGKILL);
+      break;
+    }
+    const ssize_t n = read(fds[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    bytes.append(buffer, static_cast<std::size_t>(n));
+  }
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out) {
+    std::ostringstream out;
+    out << "cannot import: assimp's importer did not finish in " << timeout
+        << " s and was stopped (a malformed file can make it loop forever)";
+    Fail(name, out.str());
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::string how = WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status)) : "exit code " +
+                                                std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+    if (WIFSIGNALED(status)) {
+      if (const char* what = sigdescr_np(WTERMSIG(status))) how += std::string(" (") + what + ")";
+    }
+    Fail(name, "cannot import: assimp's importer crashed on this file (" + how +
+                   "): it is malformed, or a variant the importer mishandles");
+  }
+  std::size_t at = 0;
+  char kind = 0;
+  if (!Take(bytes, &at, &kind)) Fail(name, "cannot import: the import process sent nothing");
+  if (kind == kSoupError) {
+    std::uint64_t length = 0;
+    Take(bytes, &at, &length);
+    throw std::invalid_argument(bytes.substr(at, static_cast<std::size_t>(length)));
+  }
+  std::uint64_t counts[4] = {0, 0, 0, 0};
+  Soup soup;
+  bool whole = Take(bytes, &at, counts, 4);
+  soup.report.meshes = static_cast<int>(counts[0]);
+  soup.report.points_and_lines = static_cast<int>(counts[1]);
+  soup.points.resize(whole ? counts[2] : 0);
+  soup.faces.resize(whole ? counts[3] : 0);
+  whole = whole && Take(bytes, &at, soup.points.data(), soup.points.size()) &&
+          Take(bytes, &at, soup.faces.data(), soup.faces.size()) && at == bytes.size();
+  if (!whole) Fail(name, "cannot import: the import process sent a short answer");
+  return soup;
+}
+
+/// Imports with assimp (in a child process with options.isolate_import) and builds the mesh.
+LoadedMesh Import(const std::string& name, const MeshLoadOptions& options, std::size_t bytes,
+                  const std::function<const aiScene*(Assimp::Importer&)>& read) {
+  auto import = [&]() {
+    Assimp::Importer importer;
+    return SceneToSoup(read(importer), importer, name, options);
+  };
+  if (!options.isolate_import) return SoupToMesh(import(), name);
+  const double timeout = options.import_timeout > 0 ? options.import_timeout : 30.0 + 2.0 * static_cast<double>(bytes) / 1e6;
+  return SoupToMesh(ImportIsolated(name, timeout, import), name);
 }
 
 struct PositionHash {
@@ -248,17 +395,17 @@ LoadedMesh LoadMesh(const std::string& path, const MeshLoadOptions& options) {
   if (extension.empty() || !importer.IsExtensionSupported(extension)) {
     Fail(path, "unsupported format '" + extension + "' (assimp imports obj, stl, ply, off, gltf, glb, dae, 3mf, fbx and more)");
   }
-  const aiScene* scene = importer.ReadFile(path, kImportFlags);
-  return FromScene(scene, importer, path, options);
+  const std::size_t bytes = static_cast<std::size_t>(fs::file_size(path, ec));
+  return Import(path, options, ec ? 0 : bytes, [&](Assimp::Importer& i) { return i.ReadFile(path, kImportFlags); });
 }
 
 LoadedMesh LoadMeshFromMemory(const void* data, std::size_t size, const std::string& format_hint,
                               const std::string& name, const MeshLoadOptions& options) {
   CheckOptions(name, options);
   if (data == nullptr || size == 0) Fail(name, "is empty");
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFileFromMemory(data, size, kImportFlags, format_hint.c_str());
-  return FromScene(scene, importer, name, options);
+  return Import(name, options, size, [&](Assimp::Importer& i) {
+    return i.ReadFileFromMemory(data, size, kImportFlags, format_hint.c_str());
+  });
 }
 
 bool IsImportableMeshFile(const std::string& path) {

@@ -25,6 +25,17 @@ LengthUnit ParseLengthUnit(const std::string& name);
 struct MeshLoadOptions {
   /// Multiplies every coordinate of the file to give metres (MetresPer() of its unit).
   double scale_to_m{1.0};
+  /// Run assimp's importer in a child process (fork), so that a crash inside it on a
+  /// malformed file (the Debian 12 build has such bugs: docs/bad-inputs.md) becomes
+  /// std::invalid_argument naming the file instead of the end of the caller. The child
+  /// only imports and returns the raw triangles through a pipe; welding and checks run
+  /// here. For untrusted files; the command-line tools set it. Costs a fork and a copy
+  /// of the triangles (about 20 ms for 1M triangles).
+  bool isolate_import{false};
+  /// With isolate_import: how long the importer may take (s) before it is stopped and the
+  /// file reported (assimp loops forever on some truncated files, e.g. a PLY header without
+  /// end_header). 0: 30 s plus 2 s per MB of the file (assimp reads about 15 MB/s here).
+  double import_timeout{0};
 };
 
 /// What loading did to the file's geometry; everything here is about the input, not errors.

@@ -61,10 +61,10 @@ fi
 
 # Byte-identical for 1 and 2 threads and across runs, apart from the timings.
 strip() { jq 'del(.stats.seconds)' "$1"; }
-run "$mesh" --fingers 4 --top 5 --candidates 2000 --threads 1 -o "$tmp/t1.json" >/dev/null
-run "$mesh" --fingers 4 --top 5 --candidates 2000 --threads 2 -o "$tmp/t2.json" >/dev/null
-run "$mesh" --fingers 4 --top 5 --candidates 2000 --threads 2 -o "$tmp/t3.json" >/dev/null
-if [ -s "$tmp/t1.json" ] && cmp -s <(strip "$tmp/t1.json") <(strip "$tmp/t2.json") \
+run "$mesh" --fingers 4 --top 5 --candidates 2000 --friction 0.5 --threads 1 -o "$tmp/t1.json" >/dev/null
+run "$mesh" --fingers 4 --top 5 --candidates 2000 --friction 0.5 --threads 2 -o "$tmp/t2.json" >/dev/null
+run "$mesh" --fingers 4 --top 5 --candidates 2000 --friction 0.5 --threads 2 -o "$tmp/t3.json" >/dev/null
+if [ -s "$tmp/t1.json" ] && jq -e "(.grasps | length) == 5 and (.frictional_grasps | length) == 5" "$tmp/t1.json" >/dev/null && cmp -s <(strip "$tmp/t1.json") <(strip "$tmp/t2.json") \
    && cmp -s <(strip "$tmp/t2.json") <(strip "$tmp/t3.json"); then ok; else fail "determinism"; fi
 
 # CSV: a header and one row per grasp.
@@ -137,6 +137,21 @@ for c in "$tmp/absent.obj|absent.obj" \
     fail "bad input '${c%%|*}': exit $code, $(cat "$tmp/err")"
   fi
 done
+
+# A file the user may not read: exit 2 naming it. Root reads anything, so as root the tool
+# runs as nobody (setpriv, util-linux).
+cp "$mesh" "$tmp/locked.obj"
+chmod 000 "$tmp/locked.obj"
+chmod 711 "$tmp"
+as_user=()
+[ "$(id -u)" -eq 0 ] && as_user=(setpriv --reuid=65534 --regid=65534 --clear-groups)
+"${as_user[@]}" "$plan" "$tmp/locked.obj" -q >"$tmp/out" 2>"$tmp/err" </dev/null
+code=$?
+if [ "$code" -eq 2 ] && grep -q "locked.obj: cannot open for reading (permissions?)" "$tmp/err" && [ ! -s "$tmp/out" ]; then
+  ok
+else
+  fail "unreadable file: exit $code, $(cat "$tmp/err")"
+fi
 
 # An output into a directory that does not exist is refused before planning.
 if [ "$(run "$mesh" -o "$tmp/missing-dir/plan.json")" -eq 2 ] && grep -q "missing-dir does not exist" "$tmp/err" \

@@ -1,5 +1,6 @@
-// libFuzzer target: mesh bytes through LoadMeshFromMemory() (assimp ReadFileFromMemory),
-// validation and orientation, then the surface query and curvature at vertices and face
+// libFuzzer target: mesh bytes through LoadMeshFromMemory() (assimp ReadFileFromMemory) as
+// the command-line tools call it (isolate_import: assimp runs in a child process, since the
+// Debian build crashes on some malformed files), validation and orientation, then the surface query and curvature at vertices and face
 // centres. The first byte picks the format hint (obj, stl, ply, off, glb, or none:
 // assimp's own detection). Bad input may only end in std::invalid_argument; a crash, a
 // sanitizer report, another exception or a NaN in a result is a finding.
@@ -20,8 +21,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 2) return 0;
   const std::string hint = kHints[data[0] % 6];
   grasp::geometry::LoadedMesh loaded;
+  grasp::geometry::MeshLoadOptions options;
+  options.isolate_import = true;
+  options.import_timeout = 3;  // a looping importer is reported well inside libFuzzer's -timeout
   try {
-    loaded = grasp::geometry::LoadMeshFromMemory(data + 1, size - 1, hint, "fuzz." + hint);
+    loaded = grasp::geometry::LoadMeshFromMemory(data + 1, size - 1, hint, "fuzz." + hint, options);
   } catch (const std::invalid_argument&) {
     return 0;
   }

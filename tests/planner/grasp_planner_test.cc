@@ -296,6 +296,33 @@ TEST(GraspPlannerTest, AnObjectWiderThanTheSpanHasNoGraspAndSaysSo) {
   EXPECT_TRUE(PlanGrasps(crate, wide).is_success());
 }
 
+TEST(GraspPlannerTest, NoContactLiesInsideAnotherComponentOfASelfIntersectingMesh) {
+  // Two 6 cm cubes overlapping by half, as one mesh that is not repaired: part of each
+  // cube's surface lies inside the other. A fingertip there is clear of every face, but its
+  // link, along the normal, leaves through the other cube's surface and is rejected.
+  TriangleMesh a = geometry::testing::MakeBox(Vector3d::Constant(0.03));
+  TriangleMesh b = a;
+  const Vector3d shift(0.03, 0.02, 0.01);
+  b.V.rowwise() += shift.transpose();
+  TriangleMesh both;
+  both.V.resize(a.V.rows() + b.V.rows(), 3);
+  both.V << a.V, b.V;
+  both.F.resize(a.F.rows() + b.F.rows(), 3);
+  both.F << a.F, (b.F.array() + static_cast<int>(a.V.rows())).matrix();
+  GraspPlanRequest request;
+  request.top_k = 30;
+  const GraspPlanResult result = PlanGrasps(both, HandModel{}, request);
+  ASSERT_TRUE(result.is_success()) << result.message;
+  auto inside = [](const Vector3d& p, const Vector3d& centre) {
+    return ((p - centre).cwiseAbs().array() < 0.03 - 1e-4).all();
+  };
+  for (const PlannedGrasp& g : result.grasps)
+    for (const auto& c : g.contacts) {
+      EXPECT_FALSE(inside(c.p_OC, Vector3d::Zero())) << c.p_OC.transpose();
+      EXPECT_FALSE(inside(c.p_OC, shift)) << c.p_OC.transpose();
+    }
+}
+
 TEST(GraspPlannerTest, TimeLimitEndsTheRunWithItsStage) {
   const TriangleMesh box = geometry::testing::MakeBox(Vector3d(0.03, 0.04, 0.05));
   GraspPlanRequest request;
