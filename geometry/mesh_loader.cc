@@ -137,6 +137,7 @@ bool WriteAll(int fd, const void* data, std::size_t size) {
 
 template <typename T>
 bool Take(const std::string& bytes, std::size_t* at, T* out, std::size_t count = 1) {
+  if (count == 0) return true;  // (an empty vector's data() may be null: no memcpy)
   if (bytes.size() - *at < sizeof(T) * count) return false;
   std::memcpy(static_cast<void*>(out), bytes.data() + *at, sizeof(T) * count);  // fixed-size Eigen vectors are plain doubles/ints
   *at += sizeof(T) * count;
@@ -156,6 +157,9 @@ Soup ImportIsolated(const std::string& name, double timeout, const std::function
   }
   if (pid == 0) {  // the child: import, send, exit without running the parent's cleanup
     close(fds[0]);
+    // Die of a fault plainly, for the parent to report: handlers the parent installed (a
+    // fuzzer's, a sanitizer's, a crash reporter's) are not for the importer's faults.
+    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) signal(sig, SIG_DFL);
     std::string message;
     try {
       const Soup soup = import();

@@ -166,9 +166,9 @@ fi
 # with exit 3 and the stage it was in, and the plan written.
 "$subdivide" "$mesh" "$tmp/large.ply" 2 >/dev/null
 start=$(date +%s%N)
-code=$(run "$tmp/large.ply" --time-limit 0.3 -o "$tmp/limited.json")
+code=$(run "$tmp/large.ply" --time-limit 0.1 -o "$tmp/limited.json")
 elapsed_ms=$((($(date +%s%N) - start) / 1000000))
-if [ "$code" -eq 3 ] && [ "$elapsed_ms" -lt 1500 ] && grep -q "time limit (0.3 s) reached while" "$tmp/err" \
+if [ "$code" -eq 3 ] && [ "$elapsed_ms" -lt 1500 ] && grep -q "time limit (0.1 s) reached while" "$tmp/err" \
    && jq -e '.status == "no_grasp" and .stats.time_limit_reached and (.message | test("time limit"))' \
         "$tmp/limited.json" >/dev/null; then
   ok

@@ -53,6 +53,11 @@ variant negative '"stiffness": \[1000, 800, 800\]' '"stiffness": [1000, -800, 80
 variant conform '"fingertip_radius": 0.01' '"fingertip_curvature": 0'
 variant type '"force": \[-5, 0, 0\]' '"force": [-5, 0, "x"]'
 variant pulling '"force": \[-5, 0, 0\]' '"force": [5, 0, 0]'
+variant nontangent '"principal_direction": \[0, 0, 1\]' '"principal_direction": [1, 0, 0]'
+variant zerok '"stiffness": \[1000, 800, 800\]' '"stiffness": [0, 0, 0]'
+variant tangential '"force": \[-5, 0, 0\]' '"force": [-5, 0, 1]'
+variant unbalanced '"force": \[-5, 0, 0\]' '"force": [-9, 0, 0]'
+variant nonormal '"normal": \[1, 0, 0\], ' ''
 head -3 "$tmp/base.json" | sed 's/},$/}]}/' >"$tmp/single.json"
 printf '{"contacts": [{"position": [0, 0, 1e999]}]}' >"$tmp/overflow.json"
 check "base fixture" 0 "" no -- "$tmp/base.json"
@@ -71,6 +76,18 @@ check "pulling finger" 2 "contacts\[0\]\.force .* pulls the object" yes -- "$tmp
 check "wrong type" 2 "contacts\[0\]\.force\[2\]: expected a number, got string" yes -- "$tmp/type.json"
 check "one contact" 2 "at least 2 contacts; got 1" yes -- "$tmp/single.json"
 check "non-finite" 2 "not valid JSON \(number overflow parsing '1e999'\)" yes -- "$tmp/overflow.json"
+check "missing field" 2 "contacts\[0\]: missing field \"normal\"" yes -- "$tmp/nonormal.json"
+check "non-tangent direction" 2 "contacts\[0\]\.principal_direction .* is not tangent" yes -- "$tmp/nontangent.json"
+# Accepted, with what the model can say: a zero spring (its limit), a tangential force (the
+# frictionless model is undefined, the frictional one analysed), a grasp out of equilibrium
+# (a warning: the Hessians are no stability test there). Never a NaN or an infinity.
+check "zero stiffness" 0 "" no -- "$tmp/zerok.json"
+if grep -qiE "nan|inf" "$tmp/out"; then echo "FAIL zero stiffness: nan or inf in the output"; failed=$((failed + 1)); else ok; fi
+check "tangential force" 0 "not in equilibrium" no -- "$tmp/tangential.json"
+if grep -q "not defined: the frictionless model needs normal contact forces" "$tmp/out"; then ok; else
+  echo "FAIL tangential force: no 'not defined' line"; failed=$((failed + 1)); fi
+check "far from equilibrium" 0 "warning: the grasp is not in equilibrium" no -- "$tmp/unbalanced.json"
+if grep -q "(NOT in equilibrium)" "$tmp/out"; then ok; else echo "FAIL unbalanced: no NOT in equilibrium"; failed=$((failed + 1)); fi
 check "unknown flag" 2 "--frobnicate" yes -- "$ex/seed_grasp_II.json" --frobnicate
 check "bad length" 2 "characteristic-length" yes -- "$ex/seed_grasp_II.json" --characteristic-length -1
 check "no argument" 2 "GRASP is required" yes --
