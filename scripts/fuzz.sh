@@ -18,21 +18,37 @@ cmake --build build-fuzz -j "$(nproc)" --target "${targets[@]}"
 rm -rf build-fuzz/findings && mkdir -p build-fuzz/findings
 export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS="suppressions=$(pwd)/tests/lsan.supp"
-for target in "${targets[@]}"; do
-  corpus_name=${target#fuzz_}
+# The targets run side by side (each fuzzer is one process), so the wall time is about
+# FUZZ_SECONDS however many there are.
+run_target() {  # run_target TARGET: exit status of the fuzzer, log in build-fuzz/TARGET.log
+  local target=$1 work
   work=$(mktemp -d)
-  cp -r "tests/fuzz/corpus/$corpus_name/." "$work/"
-  echo "== $target: $seconds s from $(find "$work" -type f | wc -l) seed inputs"
+  cp -r "tests/fuzz/corpus/${target#fuzz_}/." "$work/"
   # -timeout: an input taking over 10 s is a hang; -max_len: meshes up to 16 KB.
-  if ! "build-fuzz/tests/fuzz/$target" "$work" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-      -max_len=16384 -print_final_stats=1 -artifact_prefix="build-fuzz/findings/$target-" \
-      >"build-fuzz/$target.log" 2>&1; then
+  local status=0
+  "build-fuzz/tests/fuzz/$target" "$work" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -max_len=16384 -print_final_stats=1 -artifact_prefix="build-fuzz/findings/$target-" \
+    >"build-fuzz/$target.log" 2>&1 || status=$?
+  echo "$(find "$work" -type f | wc -l)" >"build-fuzz/$target.corpus"
+  rm -rf "$work"
+  return $status
+}
+pids=()
+for target in "${targets[@]}"; do
+  echo "== $target: $seconds s from $(find "tests/fuzz/corpus/${target#fuzz_}" -type f | wc -l) seed inputs"
+  run_target "$target" &
+  pids+=($!)
+done
+failed=0
+for i in "${!targets[@]}"; do
+  target=${targets[$i]}
+  if wait "${pids[$i]}"; then
+    echo "$target: $(grep -E '^#[0-9]+.*DONE' "build-fuzz/$target.log" | tail -n 1)"
+    echo "   $(grep stat::number_of_executed_units "build-fuzz/$target.log" | tail -n 1); corpus grew to $(cat "build-fuzz/$target.corpus") inputs"
+  else
     tail -n 40 "build-fuzz/$target.log"
     echo "fuzz: $target found a problem; the input is in build-fuzz/findings/" >&2
-    rm -rf "$work"
-    exit 1
+    failed=1
   fi
-  grep -E "^#[0-9]+.*DONE|stat::number_of_executed_units|stat::peak_rss_mb" "build-fuzz/$target.log" || true
-  echo "   corpus grew to $(find "$work" -type f | wc -l) inputs"
-  rm -rf "$work"
 done
+exit $failed
