@@ -118,7 +118,11 @@ BenchRow RunMesh(long index, const DatasetEntry& entry, const BenchSettings& set
   try {
     geometry::LoadedMesh loaded;
     try {
-      loaded = geometry::LoadMesh(entry.path, settings.load);
+      // This process is the mesh's own (RunMeshesInChildren()): a crash in the importer is
+      // already a row, so no second process for the import.
+      geometry::MeshLoadOptions load = settings.load;
+      load.isolate_import = false;
+      loaded = geometry::LoadMesh(entry.path, load);
     } catch (const std::invalid_argument& e) {
       row["status"] = "load_error";
       row["message"] = e.what();

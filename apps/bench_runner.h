@@ -30,7 +30,8 @@ struct BenchSettings {
   std::string dataset_id;   ///< DatasetId() of the whole dataset.
 };
 
-/// Loads and plans one mesh in this process: its row, without peak memory. Failures are
+/// Loads and plans one mesh in this process (without isolate_import: it is meant to run in
+/// the mesh's own process): its row, without peak memory. Failures are
 /// the row's status ("load_error" for a file LoadMesh() rejects, "out_of_memory",
 /// "error"), never exceptions.
 BenchRow RunMesh(long index, const DatasetEntry& entry, const BenchSettings& settings);

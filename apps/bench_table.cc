@@ -179,7 +179,9 @@ void FillRowFromPlan(const geometry::LoadedMesh& loaded, double load_seconds, co
   }
   r["equilibrium_kept"] = s.candidates_ranked;
   r["stable_with_or_without_friction"] = s.candidates_stable;
-  if (s.frictional_candidates_ranked > 0 || !result.frictional_grasps.empty() || !s.frictional_candidates_rejected.empty()) {
+  const bool frictional_ran = std::any_of(s.seconds.begin(), s.seconds.end(),
+                                          [](const auto& stage) { return stage.first == "rank_frictional"; });
+  if (frictional_ran) {  // with a friction coefficient
     long rejected = 0;
     for (const auto& [reason, count] : s.frictional_candidates_rejected) rejected += count;
     r["frictional_kept"] = s.frictional_candidates_ranked;

@@ -29,8 +29,10 @@ struct MeshLoadOptions {
   /// malformed file (the Debian 12 build has such bugs: docs/bad-inputs.md) becomes
   /// std::invalid_argument naming the file instead of the end of the caller. The child
   /// only imports and returns the raw triangles through a pipe; welding and checks run
-  /// here. For untrusted files; the command-line tools set it. Costs a fork and a copy
-  /// of the triangles (about 20 ms for 1M triangles).
+  /// here. For untrusted files; the command-line tools set it. Costs a fork, the child's
+  /// cold heap and the copy of the triangles: measured 1.60 s against 1.46 s for a first
+  /// in-process load of a 1M-triangle PLY, 0.12–0.15 s against 0.07–0.10 s for the
+  /// 16k-triangle mustard bottle.
   bool isolate_import{false};
   /// With isolate_import: how long the importer may take (s) before it is stopped and the
   /// file reported (assimp loops forever on some truncated files, e.g. a PLY header without

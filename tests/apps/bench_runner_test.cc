@@ -41,6 +41,16 @@ TEST(BenchRunnerTest, RowAgreesWithPlanGraspsOnTheSameMesh) {
   EXPECT_GT(rejected, 0);
   EXPECT_GT(row["bvh_seconds"].get<double>(), 0);
   EXPECT_TRUE(row["stable_with_friction"].is_null());  // no friction coefficient
+  // With a friction coefficient, the frictional counts are the planner's.
+  BenchSettings with_friction = settings;
+  with_friction.hand.friction = 0.5;
+  const BenchRow frictional = RunMesh(4, {"mustard.obj", kMustard}, with_friction);
+  const planner::GraspPlanResult frictional_plan =
+      planner::PlanGrasps(loaded.mesh, with_friction.hand, with_friction.request);
+  EXPECT_EQ(frictional["frictional_kept"], frictional_plan.stats.frictional_candidates_ranked);
+  EXPECT_EQ(frictional["stable_with_friction"], frictional_plan.stats.frictional_candidates_stable);
+  EXPECT_GT(frictional["stable_with_friction"].get<long>(), 0);
+  EXPECT_EQ(frictional["frictional_grasps"], frictional_plan.frictional_grasps.size());
   // Every column is present and the row survives its CSV.
   EXPECT_EQ(ParseBenchCsv(CsvHeader() + RowToCsv(row), "r.csv").rows[0], row);
 }
