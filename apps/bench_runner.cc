@@ -94,7 +94,8 @@ BenchRow FinishedRow(const Running& r, int status, const rusage& usage, const Be
       row["status"] = "crashed";
       row["message"] = WIFSIGNALED(status) ? "the planner was killed by " + SignalName(WTERMSIG(status))
                                            : "the planner's process exited with code " +
-                                                 std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+                                                 std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                                                 " without a whole row";
     }
     row["total_seconds"] = SecondsSince(r.start);
   }

@@ -36,16 +36,15 @@ struct Run {
   std::condition_variable finished;
 };
 
-std::shared_ptr<Run> LoadAndPlan(const std::string& path, const grasp::geometry::MeshLoadOptions& load,
-                                 const grasp::planner::HandModel& hand, grasp::planner::GraspPlanRequest request,
-                                 bool show_progress, const std::shared_ptr<Run>& into = nullptr,
-                                 std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now()) {
-  const std::shared_ptr<Run> run = into ? into : std::make_shared<Run>();
-  std::weak_ptr<Run> weak = run;
-  request.on_stage = [weak, show_progress](const std::string& stage) {
-    if (const std::shared_ptr<Run> r = weak.lock()) {
-      const std::lock_guard<std::mutex> lock(r->mutex);
-      r->stage = stage == "prepare" ? "preparing the mesh" : "in stage " + stage;
+/// Loads and plans into `run` (which outlives the call: the worker of RunWithTimeLimit()
+/// holds it), recording the stage for a time-limit message. `start` is the run's start.
+void LoadAndPlan(Run* run, const std::string& path, const grasp::geometry::MeshLoadOptions& load,
+                 const grasp::planner::HandModel& hand, grasp::planner::GraspPlanRequest request, bool show_progress,
+                 std::chrono::steady_clock::time_point start) {
+  request.on_stage = [run, show_progress](const std::string& stage) {
+    {
+      const std::lock_guard<std::mutex> lock(run->mutex);
+      run->stage = stage == "prepare" ? "preparing the mesh" : "in stage " + stage;
     }
     if (show_progress) std::cerr << "\rgrasp-plan: " << stage << "...      " << std::flush;
   };
@@ -54,7 +53,6 @@ std::shared_ptr<Run> LoadAndPlan(const std::string& path, const grasp::geometry:
                                    std::chrono::duration<double>(request.time_limit));
   run->loaded = grasp::geometry::LoadMesh(path, load);
   run->result = grasp::planner::PlanGrasps(run->loaded.mesh, hand, request);
-  return run;
 }
 
 /// With --time-limit T the whole run (load and plan) gets T seconds: the planner ranks what
@@ -70,7 +68,7 @@ std::shared_ptr<Run> RunWithTimeLimit(const std::string& path, const grasp::geom
   auto run = std::make_shared<Run>();
   std::thread([run, path, load, hand, request, show_progress, start]() {
     try {
-      LoadAndPlan(path, load, hand, request, show_progress, run, start);
+      LoadAndPlan(run.get(), path, load, hand, request, show_progress, start);
     } catch (...) {
       run->error = std::current_exception();
     }
@@ -139,9 +137,13 @@ int main(int argc, char** argv) {
     const std::string scene_format = scene_path.empty() ? "" : SceneFormatFor(scene_path);
     const grasp::geometry::MeshLoadOptions load = grasp::io::MakeLoadOptions(plan);
     if (show_progress) std::cerr << "grasp-plan: loading " << mesh_path << std::flush;
-    const std::shared_ptr<Run> run =
-        plan.time_limit > 0 ? RunWithTimeLimit(mesh_path, load, hand, request, plan.time_limit, show_progress)
-                            : LoadAndPlan(mesh_path, load, hand, request, show_progress);
+    std::shared_ptr<Run> run;
+    if (plan.time_limit > 0) {
+      run = RunWithTimeLimit(mesh_path, load, hand, request, plan.time_limit, show_progress);
+    } else {
+      run = std::make_shared<Run>();
+      LoadAndPlan(run.get(), mesh_path, load, hand, request, show_progress, std::chrono::steady_clock::now());
+    }
     const grasp::geometry::LoadedMesh& loaded = run->loaded;
     const grasp::planner::GraspPlanResult& result = run->result;
     if (show_progress) std::cerr << "\r" << std::string(40, ' ') << "\r";
