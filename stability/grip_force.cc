@@ -40,9 +40,9 @@ class ScaleProbe {
 double GeometricMean(double a, double b) { return std::sqrt(a * b); }
 
 /// The boundary between a and b, where λ_min(s) crosses zero or Eq. 21 starts to fail,
-/// given that exactly one of a and b is stable.
+/// given that exactly one of a and b is on the positive side.
 double BisectBoundary(const ScaleProbe& probe, double a, double b) {
-  const bool positive_a = probe.Stable(a);
+  const bool positive_a = probe.Positive(a);
   for (int i = 0; i < kBisections && b / a > 1.0 + 1e-14; ++i) {
     const double m = GeometricMean(a, b);
     (probe.Positive(m) == positive_a ? a : b) = m;
@@ -64,21 +64,32 @@ ForceScaleAnalysis AnalyzeForceScale(const ForceScaledStiffness& H, double L,
   const int n = std::max(2, static_cast<int>(std::ceil(std::log10(top / search.min_scale) *
                                                        search.points_per_decade)) + 1);
   std::vector<double> s(n);
-  std::vector<char> stable(n);
+  std::vector<char> stable(n), positive(n);
   for (int i = 0; i < n; ++i) {
     s[i] = search.min_scale * std::pow(top / search.min_scale, static_cast<double>(i) / (n - 1));
     stable[i] = probe.Stable(s[i]);
+    positive[i] = stable[i] || probe.Positive(s[i]);
   }
 
-  // Stable intervals, with their boundaries bisected.
+  // Stable intervals: the runs of grid points where λ_min > 0 that hold at least one point
+  // stable within the definiteness tolerance. Their ends are roots of λ_min(s) (or the slip
+  // limit), bisected; the tolerance only decides whether a run counts, since it flips
+  // where λ_min → 0 without crossing zero (as s → 0, when the force terms vanish).
+  struct Run {
+    int first, last;  // grid indices
+  };
+  std::vector<Run> runs;
   for (int i = 0; i < n; ++i) {
-    if (!stable[i] || (i > 0 && stable[i - 1])) continue;
-    ScaleInterval interval;
-    interval.lower = (i == 0) ? 0.0 : BisectBoundary(probe, s[i - 1], s[i]);
+    if (!positive[i] || (i > 0 && positive[i - 1])) continue;
     int j = i;
-    while (j + 1 < n && stable[j + 1]) ++j;
-    if (j + 1 < n) {
-      interval.upper = BisectBoundary(probe, s[j], s[j + 1]);
+    while (j + 1 < n && positive[j + 1]) ++j;
+    if (std::any_of(stable.begin() + i, stable.begin() + j + 1, [](char c) { return c != 0; })) runs.push_back({i, j});
+  }
+  for (const Run& run : runs) {
+    ScaleInterval interval;
+    interval.lower = (run.first == 0) ? 0.0 : BisectBoundary(probe, s[run.first - 1], s[run.first]);
+    if (run.last + 1 < n) {
+      interval.upper = BisectBoundary(probe, s[run.last], s[run.last + 1]);
     } else {
       interval.upper = std::min(search.max_scale, slip_limit);
       interval.upper_bounded = slip_limit <= search.max_scale;
@@ -87,22 +98,28 @@ ForceScaleAnalysis AnalyzeForceScale(const ForceScaledStiffness& H, double L,
   }
   if (result.stable.empty()) return result;
 
-  // The optimum: the best stable grid point, refined by bisecting the sign of the slope.
-  int best = -1;
+  // The optimum: the best stable grid point, refined by bisecting the sign of the slope
+  // between its neighbours in its run, or the run's bisected ends where it has none (the
+  // maximum may lie between the last grid point and the boundary).
+  int best = -1, best_run = -1;
   double best_value = 0.0;
-  for (int i = 0; i < n; ++i) {
-    if (!stable[i]) continue;
-    const double v = probe.Value(s[i]);
-    if (best < 0 || v > best_value) { best = i; best_value = v; }
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    for (int i = runs[r].first; i <= runs[r].last; ++i) {
+      if (!stable[i]) continue;
+      const double v = probe.Value(s[i]);
+      if (best < 0 || v > best_value) { best = i; best_run = static_cast<int>(r); best_value = v; }
+    }
   }
+  const Run& run = runs[best_run];
+  const ScaleInterval& interval = result.stable[best_run];
   double s_best = s[best];
   if (best + 1 == n) {
     result.optimum_location = OptimumLocation::kSearchLimit;
   } else if (best == 0 && probe.Slope(s[0]) < 0.0) {
     result.optimum_location = OptimumLocation::kVanishingForce;
   } else {
-    double a = (best > 0 && stable[best - 1]) ? s[best - 1] : s[best];
-    double b = stable[best + 1] ? s[best + 1] : s[best];
+    double a = best > run.first ? s[best - 1] : (interval.lower > 0.0 ? interval.lower : s[best]);
+    double b = best < run.last ? s[best + 1] : interval.upper;
     if (a < b) {
       for (int i = 0; i < kBisections && b / a > 1.0 + 1e-15; ++i) {
         const double m = GeometricMean(a, b);

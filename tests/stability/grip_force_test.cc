@@ -138,5 +138,55 @@ TEST(GripForceTest, FrictionalOptimumAtVanishingForceIsFlagged) {
   EXPECT_LE(*a.optimal_scale, 2e-6);
 }
 
+// A stiffness that is linear in s with no sliding terms: H(s) = K0 + s K1, diagonal, so
+// λ_min(s) is the least of six straight lines, known in closed form.
+ForceScaledStiffness Diagonal(const Vector6d& k0, const Vector6d& k1) {
+  ForceScaledStiffness H;
+  H.K0 = k0.asDiagonal();
+  H.K1 = k1.asDiagonal();
+  return H;
+}
+
+TEST(GripForceTest, OptimumBetweenTheLastStableGridPointAndTheUpperBoundIsFound) {
+  // λ_a(s) = 1 + s rises; λ_b(s) = 41 (1.1 - s) falls to zero at s = 1.1 (the upper
+  // bound). λ_min peaks where they cross, s* = 44.1/42 = 1.05, λ* = 2.05: above the
+  // search grid's point at s = 1 and below its next one (10^(1/20) = 1.122), which is
+  // unstable. A refinement towards the previous grid point only would report s = 1.
+  Vector6d k0, k1;
+  k0 << 1, 41 * 1.1, 100, 100, 100, 100;
+  k1 << 1, -41, 0, 0, 0, 0;
+  const ForceScaleAnalysis a = AnalyzeForceScale(Diagonal(k0, k1), 1.0, std::nullopt);
+  ASSERT_EQ(a.stable.size(), 1u);
+  EXPECT_NEAR(a.stable[0].upper, 1.1, 1e-12);
+  ASSERT_TRUE(a.optimal_scale.has_value());
+  EXPECT_NEAR(*a.optimal_scale, 44.1 / 42, 1e-9);
+  EXPECT_NEAR(a.optimal_ranking_value, 1 + 44.1 / 42, 1e-9);
+  EXPECT_EQ(a.optimum_location, OptimumLocation::kInterior);
+}
+
+TEST(GripForceTest, LowerBoundIsZeroWhenLambdaMinOnlyTendsToZero) {
+  // λ_min(s) = s > 0 for every s > 0, against |λ|_max = 10^6: below s = 10^-3 it is within
+  // the definiteness tolerance (10^-9 |λ|_max) of zero, but it never crosses it, so the
+  // stable range starts at 0, not at a grid point where the tolerance flips.
+  Vector6d k0, k1;
+  k0 << 0, 1e6, 1e6, 1e6, 1e6, 1e6;
+  k1 << 1, 0, 0, 0, 0, 0;
+  const ForceScaleAnalysis a = AnalyzeForceScale(Diagonal(k0, k1), 1.0, std::nullopt);
+  ASSERT_EQ(a.stable.size(), 1u);
+  EXPECT_EQ(a.stable[0].lower, 0.0);
+  EXPECT_FALSE(a.stable[0].upper_bounded);
+}
+
+TEST(GripForceTest, RunWithinTheToleranceOnlyIsNotStable) {
+  // λ_min(s) = 10^-4 s stays below 10^-9 |λ|_max = 10^3 up to s = 10^7, beyond the search:
+  // positive, but never definite within the tolerance, so no stable range.
+  Vector6d k0, k1;
+  k0 << 0, 1e12, 1e12, 1e12, 1e12, 1e12;
+  k1 << 1e-4, 0, 0, 0, 0, 0;
+  const ForceScaleAnalysis a = AnalyzeForceScale(Diagonal(k0, k1), 1.0, std::nullopt);
+  EXPECT_TRUE(a.stable.empty());
+  EXPECT_FALSE(a.optimal_scale.has_value());
+}
+
 }  // namespace
 }  // namespace grasp::stability
