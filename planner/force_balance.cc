@@ -76,9 +76,9 @@ std::optional<BalancedForces> BalanceForces(const std::vector<Eigen::Vector3d>& 
   const double scale = n * grip_force / total;
   for (int i = 0; i < n; ++i) {
     out.f_C[i] = scale * f[i];
-    const double magnitude = out.f_C[i].norm();
-    if (magnitude < min_share * grip_force) return std::nullopt;
+    // The share is of the normal force: a force mostly tangential holds by friction only.
     const double pressing = -out.f_C[i].dot(nhat_C[i]);
+    if (pressing < min_share * grip_force) return std::nullopt;
     out.tilt[i] = std::atan2(out.f_C[i].cross(nhat_C[i]).norm(), pressing);
     out.max_tilt = std::max(out.max_tilt, out.tilt[i]);
   }

@@ -39,9 +39,9 @@ inline constexpr int kMaxBalancedContacts = 5;
 /// @param p_OC, nhat_C  2 ≤ n ≤ kMaxBalancedContacts contact points (m) and unit outward
 ///   normals, in O.
 /// @param L  characteristic length (m) > 0 that weighs moments against forces in step 1.
-/// @param min_share  each |f_i| must reach this fraction of grip_force.
+/// @param min_share  each normal force -f_i · n_i must reach this fraction of grip_force.
 /// @returns std::nullopt when no positive distribution nearly balances (a φ_i ≤ 0, a
-///   force below min_share, a non-finite number, or n out of range).
+///   normal force below min_share, a non-finite number, or n out of range).
 std::optional<BalancedForces> BalanceForces(const std::vector<Eigen::Vector3d>& p_OC,
                                             const std::vector<Eigen::Vector3d>& nhat_C,
                                             const Eigen::Vector3d& p_ref, double L, double grip_force,

@@ -49,7 +49,7 @@ struct GraspPlanRequest {
   double max_normal_tilt_deg{2.5};
   /// How deep a fingertip may cut into faces near its own contact (m), ≥ 0.
   double penetration_tolerance{2e-4};
-  /// Each finger presses with at least this fraction of the grip force, in (0, 1].
+  /// Each finger's normal force is at least this fraction of the grip force, in (0, 1].
   double min_force_share{0.1};
   /// Called from the calling thread as each stage starts ("prepare", "sites", "generate",
   /// "rank", "analyse"), e.g. to show progress; may be empty.
