@@ -110,7 +110,10 @@ double CurvatureEstimator::EstimateLargestCurvature(const Vector3d& p, const Nei
   }
   if (std::abs(XtX.determinant()) <= 1e-30 * XtX.squaredNorm()) return 0.0;
   const Eigen::Matrix2d S = XtX.inverse() * XtY;
-  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(0.5 * (S + S.transpose())).eigenvalues().cwiseAbs().maxCoeff();
+  if (!S.allFinite()) return 0.0;  // no guess: the caller fits at the gathered radius
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(0.5 * (S + S.transpose()), Eigen::EigenvaluesOnly);
+  if (es.info() != Eigen::Success) return 0.0;
+  return es.eigenvalues().cwiseAbs().maxCoeff();
 }
 
 SurfaceCurvature CurvatureEstimator::Fit(const Vector3d& p, const Neighbourhood& hood, double radius) const {
@@ -160,7 +163,9 @@ SurfaceCurvature CurvatureEstimator::Fit(const Vector3d& p, const Neighbourhood&
   }
   Matrix15d AtA = Matrix15d::Zero();
   AtA.selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
-  const Vector15d coeff = AtA.selfadjointView<Eigen::Lower>().ldlt().solve(A.transpose() * b);
+  const Eigen::LDLT<Matrix15d, Eigen::Lower> ldlt(AtA);
+  if (ldlt.info() != Eigen::Success) return out;  // valid = false
+  const Vector15d coeff = ldlt.solve(A.transpose() * b);
   const Vector3d origin = p + (coeff[0] / scale) * n_frame;  // the fitted point above p
   const Vector3d n = (n_frame - coeff[1] * t1 - coeff[2] * t2).normalized();  // its normal
 
@@ -172,15 +177,22 @@ SurfaceCurvature CurvatureEstimator::Fit(const Vector3d& p, const Neighbourhood&
   const double W = std::sqrt(1 + hu * hu + hv * hv);
   II << huu, huv, huv, hvv;
   II /= W;
-  // Shape operator I⁻¹ II: eigenvalues bend towards +n; convex (bending away from the
-  // outward normal) is positive in the seed's convention, hence the minus sign.
-  const Eigen::Matrix2d S = I.inverse() * II;
-  Eigen::EigenSolver<Eigen::Matrix2d> es(S);
-  const Eigen::Vector2d lambda = es.eigenvalues().real();
-  const int i1 = (-lambda[0] >= -lambda[1]) ? 0 : 1;
-  const Eigen::Vector2d e1 = es.eigenvectors().col(i1).real();
-  out.kappa1 = -lambda[i1];
-  out.kappa2 = -lambda[1 - i1];
+  // Shape operator S = I⁻¹ II: its eigenvalues bend towards +n; convex (bending away from
+  // the outward normal) is positive in the seed's convention, hence the minus sign. S is
+  // similar to a symmetric matrix, so it is decomposed as the generalised symmetric
+  // problem II v = λ I v (I positive definite): real eigenvalues, ascending, and
+  // I-orthogonal eigenvectors, whose tangent vectors below are orthogonal in space. A
+  // general (non-symmetric) solver may fail on a near-degenerate patch and leave its
+  // eigenvectors uncomputed (found by fuzzing): any failure is an invalid fit.
+  if (!coeff.allFinite() || !I.allFinite() || !II.allFinite()) return out;  // valid = false
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> es(II, I);
+  if (es.info() != Eigen::Success || !es.eigenvalues().allFinite() || !es.eigenvectors().allFinite())
+    return out;
+  // λ ascending: κ1 = -λ0 is the larger curvature, its direction the first eigenvector.
+  const Eigen::Vector2d lambda = es.eigenvalues();
+  const Eigen::Vector2d e1 = es.eigenvectors().col(0);
+  out.kappa1 = -lambda[0];
+  out.kappa2 = -lambda[1];
   const Vector3d normal = n;  // (n_frame - ∇h) / W: the fit's normal at the surface point
   Vector3d d1 = e1[0] * (t1 + hu * n_frame) + e1[1] * (t2 + hv * n_frame);
   d1 = (d1 - d1.dot(normal) * normal).normalized();

@@ -21,7 +21,7 @@ namespace grasp::planner {
 /// Why a site cannot hold a finger; kUsable when it can.
 enum class SiteRejection {
   kUsable,
-  kNoCurvature,       ///< the curvature fit had too few vertices.
+  kNoCurvature,       ///< no curvature fit: too few vertices, or a degenerate patch.
   kNearCrease,        ///< a crease or boundary within kCreaseReachInTipRadii: no smooth contact.
   kTighterConcavity,  ///< κ + κ_f ≤ 0: a concavity tighter than the fingertip.
   kTipPenetrates,     ///< the fingertip sphere cuts into the object elsewhere.

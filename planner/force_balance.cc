@@ -58,6 +58,7 @@ std::optional<BalancedForces> BalanceForces(const std::vector<Eigen::Vector3d>& 
     y = ldlt.solve(Af);
   } else {
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(AAt);
+    if (eig.info() != Eigen::Success) return std::nullopt;
     const Eigen::Matrix<double, 6, 1> lambda = eig.eigenvalues();
     const double cutoff = 1e-12 * lambda.cwiseAbs().maxCoeff();
     y = eig.eigenvectors().transpose() * Af;

@@ -379,6 +379,7 @@ double SmallestPrincipalExtent(const geometry::TriangleMesh& mesh) {
   const Eigen::Vector3d mean = mesh.V.colwise().mean().transpose();
   const Eigen::MatrixX3d centred = mesh.V.rowwise() - mean.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(centred.transpose() * centred);
+  if (axes.info() != Eigen::Success) return 0;
   const Eigen::MatrixX3d along = centred * axes.eigenvectors();
   return (along.colwise().maxCoeff() - along.colwise().minCoeff()).minCoeff();
 }

@@ -60,7 +60,9 @@ std::optional<RefinedContacts> RefineOnSurface(const std::vector<SurfacePatch>& 
     // μ keeps collinear contacts (which cannot balance a moment about their line) finite.
     Eigen::Matrix<double, 7, 7> JJt = J.lazyProduct(J.transpose());
     JJt.diagonal().array() += 1e-10 * JJt.trace() + 1e-300;
-    const Vars step = -J.transpose() * JJt.ldlt().solve(r);
+    const Eigen::LDLT<Eigen::Matrix<double, 7, 7>> ldlt(JJt);
+    if (ldlt.info() != Eigen::Success) return std::nullopt;
+    const Vars step = -J.transpose() * ldlt.solve(r);
     if (!step.allFinite()) return std::nullopt;
     for (int i = 0; i < n; ++i) {
       out.offset[i] += max_offset * step.segment<2>(3 * i);

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace grasp::stability {
@@ -17,6 +18,21 @@ Matrix65d ComplementBasis(const Vector6d& spin_L) {
   Eigen::HouseholderQR<Eigen::Matrix<double, 6, 1>> qr(spin_L.normalized());
   const Matrix6d Q = qr.householderQ();
   return Q.rightCols<5>();
+}
+
+/// A symmetric eigen-decomposition that did not converge (it needs finite input) is an
+/// error, not a result to read.
+template <typename Solver>
+const Solver& Checked(const Solver& solver) {
+  if (solver.info() != Eigen::Success)
+    throw std::invalid_argument("the eigen-decomposition of the grasp stiffness did not converge (non-finite entries?)");
+  return solver;
+}
+
+/// The hot path's answer when the decomposition did not converge: no stiffness to rank.
+RankingValue NotConverged(Vector6d* weakest_mode) {
+  if (weakest_mode) weakest_mode->setZero();
+  return RankingValue{-std::numeric_limits<double>::infinity(), false};
 }
 
 bool PositiveDefinite(double lambda_min, double lambda_abs_max) {
@@ -69,14 +85,16 @@ std::optional<Vector6d> FindSpinMode(const std::vector<Contact>& contacts, const
 ModalAnalysis AnalyzeModes(const Matrix6d& H, double L, const std::optional<Vector6d>& spin_mode) {
   ModalAnalysis m;
   const Matrix6d H_sym = 0.5 * (H + H.transpose());
-  Eigen::SelfAdjointEigenSolver<Matrix6d> raw(H_sym);
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> raw(H_sym);
+  Checked(raw);
   m.eigenvalues = raw.eigenvalues();
   m.eigenvectors = raw.eigenvectors();
   m.min_eigenvalue = m.eigenvalues[0];
 
   const Vector6d d = LengthScale(L);
   const Matrix6d H_L = d.asDiagonal() * H_sym * d.asDiagonal();
-  Eigen::SelfAdjointEigenSolver<Matrix6d> scaled(H_L);
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> scaled(H_L);
+  Checked(scaled);
   m.scaled_eigenvalues = scaled.eigenvalues();
   m.scaled_modes = d.asDiagonal() * scaled.eigenvectors();
   const double abs_max = m.scaled_eigenvalues.cwiseAbs().maxCoeff();
@@ -84,7 +102,8 @@ ModalAnalysis AnalyzeModes(const Matrix6d& H, double L, const std::optional<Vect
 
   if (spin_mode) {
     const Matrix65d Q = ComplementBasis(spin_mode->cwiseQuotient(d));
-    Eigen::SelfAdjointEigenSolver<Matrix5d> ranked(Q.transpose() * H_L * Q);
+    const Eigen::SelfAdjointEigenSolver<Matrix5d> ranked(Q.transpose() * H_L * Q);
+    Checked(ranked);
     m.ranking_value = ranked.eigenvalues()[0];
     m.weakest_mode = d.asDiagonal() * (Q * ranked.eigenvectors().col(0));
     m.ranked_modes_positive_definite = PositiveDefinite(m.ranking_value, abs_max);
@@ -105,13 +124,15 @@ RankingValue CalcRankingValue(const Matrix6d& H, double L, const std::optional<V
   RankingValue r;
   if (spin_mode) {
     const Matrix65d Q = ComplementBasis(spin_mode->cwiseQuotient(d));
-    Eigen::SelfAdjointEigenSolver<Matrix5d> es(Q.transpose() * H_L * Q, options);
+    const Eigen::SelfAdjointEigenSolver<Matrix5d> es(Q.transpose() * H_L * Q, options);
+    if (es.info() != Eigen::Success) return NotConverged(weakest_mode);
     // The spin mode's eigenvalue is zero, so the largest |λ| of H_L is among these five.
     r.value = es.eigenvalues()[0];
     r.positive_definite = PositiveDefinite(r.value, es.eigenvalues().cwiseAbs().maxCoeff());
     if (weakest_mode) *weakest_mode = d.asDiagonal() * (Q * es.eigenvectors().col(0));
   } else {
-    Eigen::SelfAdjointEigenSolver<Matrix6d> es(H_L, options);
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(H_L, options);
+    if (es.info() != Eigen::Success) return NotConverged(weakest_mode);
     r.value = es.eigenvalues()[0];
     r.positive_definite = PositiveDefinite(r.value, es.eigenvalues().cwiseAbs().maxCoeff());
     if (weakest_mode) *weakest_mode = d.asDiagonal() * es.eigenvectors().col(0);

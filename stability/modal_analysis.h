@@ -58,6 +58,7 @@ struct ModalAnalysis {
 
 /// Analyses H (6×6, symmetric, about p_ref) with characteristic length L > 0 (m).
 /// @param spin_mode  from FindSpinMode(); when given it is excluded from the ranking.
+/// @throws std::invalid_argument if an eigen-decomposition does not converge (H not finite).
 ModalAnalysis AnalyzeModes(const Matrix6d& H, double L, const std::optional<Vector6d>& spin_mode);
 
 /// Only the ranking value and its definiteness verdict, without eigenvectors (the hot path).
@@ -67,6 +68,8 @@ struct RankingValue {
 };
 /// @param weakest_mode  when given, receives the ranked mode of the value, normalised as
 ///   ModalAnalysis::weakest_mode (the eigenvectors are then computed too).
+/// Never throws (it runs inside parallel loops): if the decomposition does not converge (H
+/// not finite), the value is -∞, not positive definite, and the weakest mode zero.
 RankingValue CalcRankingValue(const Matrix6d& H, double L, const std::optional<Vector6d>& spin_mode,
                               Vector6d* weakest_mode = nullptr);
 

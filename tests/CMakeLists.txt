@@ -36,7 +36,8 @@ target_link_libraries(grasp_geometry_test_support PUBLIC grasp::geometry)
 function(grasp_add_geometry_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE grasp_geometry_test_support assimp::assimp GTest::gtest_main GTest::gmock)
-  target_compile_definitions(${name} PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+  target_compile_definitions(${name} PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
+                                             GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -7,6 +7,9 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <string>
 #include <functional>
 #include <random>
 
@@ -252,6 +255,39 @@ TEST(CurvatureTest, RealScansOfACanAndABallHaveTheirRadii) {
     EXPECT_NEAR(Median(mean) * radius, 1.0, 0.05);
     EXPECT_GT(Median(k2) * radius, 0.5);
   }
+}
+
+TEST(CurvatureTest, DegenerateFitsAreInvalidNotUncomputed) {
+  // Case: the fuzz findings of issue 19, coarse spheres of 15 and 51 vertices (with bytes
+  // garbled) on which the 15-coefficient fits are singular. The shape operator's
+  // decomposition failed there and its eigenvectors were read uncomputed (an Eigen
+  // assertion with NDEBUG off). Each fit must now be invalid, or valid with finite
+  // curvatures and an orthonormal frame.
+  int points = 0, valid = 0;
+  for (const char* name : {"finding-curvature-eigenvectors-1.bin", "finding-curvature-eigenvectors-2.bin"}) {
+    SCOPED_TRACE(name);
+    std::ifstream in(std::string(GRASP_SOURCE_DIR) + "/tests/fuzz/corpus/mesh_import/" + name, std::ios::binary);
+    ASSERT_TRUE(in) << name;
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    LoadedMesh loaded = LoadMeshFromMemory(bytes.data() + 1, bytes.size() - 1, "obj", name);  // byte 0: the hint
+    TriangleMesh& mesh = loaded.mesh;
+    OrientAndValidate(&mesh);
+    const CurvatureEstimator curvature(mesh);
+    for (Eigen::Index v = 0; v < mesh.num_vertices(); ++v) {
+      const SurfaceCurvature c = curvature.At(mesh.V.row(v).transpose());
+      ++points;
+      if (!c.valid) continue;
+      ++valid;
+      EXPECT_TRUE(std::isfinite(c.kappa1) && std::isfinite(c.kappa2));
+      EXPECT_GE(c.kappa1, c.kappa2);
+      EXPECT_NEAR(c.nhat.norm(), 1.0, 1e-12);
+      EXPECT_NEAR(c.d1.norm(), 1.0, 1e-12);
+      EXPECT_NEAR(c.d1.dot(c.nhat), 0.0, 1e-12);
+      EXPECT_LT((c.d2 - c.nhat.cross(c.d1)).norm(), 1e-12);
+    }
+  }
+  EXPECT_EQ(points, 15 + 51);
+  EXPECT_EQ(valid, 0);  // too few independent vertices for any fit on either
 }
 
 }  // namespace
