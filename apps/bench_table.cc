@@ -18,8 +18,14 @@ namespace {
 using nlohmann::json;
 
 /// The planner's stages (GraspPlanStats::seconds) that get a column each.
-const std::vector<std::string> kStages{"prepare", "sites", "generate", "rank", "analyse", "rank_frictional",
-                                       "analyse_frictional"};
+const std::vector<std::string> kStages = [] {
+  std::vector<std::string> names;
+  for (planner::PlanStage s : {planner::PlanStage::kPrepare, planner::PlanStage::kSites, planner::PlanStage::kGenerate,
+                               planner::PlanStage::kRank, planner::PlanStage::kAnalyse,
+                               planner::PlanStage::kRankFrictional, planner::PlanStage::kAnalyseFrictional})
+    names.emplace_back(planner::ToString(s));
+  return names;
+}();
 
 std::vector<BenchColumn> MakeColumns() {
   using T = ColumnType;
@@ -149,6 +155,14 @@ BenchRow EmptyRow(long index, const std::string& file) {
   return row;
 }
 
+bool IsFailedRow(const BenchRow& row) {
+  const std::string status = row["status"].get<std::string>();
+  for (planner::GraspPlanStatus outcome : {planner::GraspPlanStatus::kSuccess, planner::GraspPlanStatus::kNoStableGrasp,
+                                           planner::GraspPlanStatus::kNoGrasp, planner::GraspPlanStatus::kTimeLimit})
+    if (status == planner::ToString(outcome)) return false;
+  return true;
+}
+
 void FillRowFromPlan(const geometry::LoadedMesh& loaded, double load_seconds, const planner::GraspPlanResult& result,
                      BenchRow* row) {
   BenchRow& r = *row;
@@ -179,9 +193,7 @@ void FillRowFromPlan(const geometry::LoadedMesh& loaded, double load_seconds, co
   }
   r["equilibrium_kept"] = s.candidates_ranked;
   r["stable_with_or_without_friction"] = s.candidates_stable;
-  const bool frictional_ran = std::any_of(s.seconds.begin(), s.seconds.end(),
-                                          [](const auto& stage) { return stage.first == "rank_frictional"; });
-  if (frictional_ran) {  // with a friction coefficient
+  if (s.frictional_ran) {  // with a friction coefficient
     long rejected = 0;
     for (const auto& [reason, count] : s.frictional_candidates_rejected) rejected += count;
     r["frictional_kept"] = s.frictional_candidates_ranked;
@@ -337,7 +349,7 @@ json SummariseRows(const std::vector<BenchRow>& rows) {
   json failed = json::array();
   for (const BenchRow& r : rows) {
     const std::string status = r["status"].get<std::string>();
-    if (status != "success" && status != "no_grasp")
+    if (IsFailedRow(r))
       failed.push_back({{"file", r["file"]}, {"status", status}, {"message", r["message"]}});
   }
   summary["failed"] = failed;

@@ -33,6 +33,10 @@ using BenchRow = nlohmann::json;
 /// A row with every column null but `index` and `file`.
 BenchRow EmptyRow(long index, const std::string& file);
 
+/// A row whose mesh the tool could not plan on (load error, crash, timeout, invalid mesh,
+/// ...), as opposed to a planner outcome (success, no_stable_grasp, no_grasp, time_limit).
+bool IsFailedRow(const BenchRow& row);
+
 /// Fills a row's status, message, mesh and plan columns from a plan of the mesh loaded in
 /// `load_seconds` (s).
 void FillRowFromPlan(const geometry::LoadedMesh& loaded, double load_seconds,

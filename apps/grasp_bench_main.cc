@@ -100,10 +100,6 @@ std::string ProgressLine(std::size_t done, std::size_t total, std::size_t sessio
   return out.str();
 }
 
-bool IsFailure(const BenchRow& row) {
-  const std::string status = row["status"].get<std::string>();
-  return status != "success" && status != "no_grasp";
-}
 
 /// The whole results document (docs/grasp-bench.md).
 json ResultsJson(const std::vector<BenchRow>& rows, json settings, json dataset, bool complete, json wall_seconds) {
@@ -277,7 +273,7 @@ int main(int argc, char** argv) {
     const bool show_progress = !quiet && isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
     std::size_t finished = 0, failed = 0;
-    for (const BenchRow& r : rows) failed += IsFailure(r) ? 1 : 0;
+    for (const BenchRow& r : rows) failed += grasp::io::IsFailedRow(r) ? 1 : 0;
     auto progress = [&]() {
       if (!show_progress) return;
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -289,7 +285,7 @@ int main(int argc, char** argv) {
         todo, settings, jobs,
         [&](BenchRow row) {
           journal.Append(row);
-          failed += IsFailure(row) ? 1 : 0;
+          failed += grasp::io::IsFailedRow(row) ? 1 : 0;
           rows.push_back(std::move(row));
           ++finished;
           progress();

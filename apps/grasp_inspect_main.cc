@@ -10,6 +10,7 @@
 #include "apps/command_line.h"
 #include "apps/mesh_report_io.h"
 #include "geometry/surface_point_geometry.h"
+#include "planner/hand_model.h"
 
 namespace {
 
@@ -56,7 +57,9 @@ int main(int argc, char** argv) {
       "CSV of points x,y,z (m, after --units): write x,y,z,nx,ny,nz,k1,k2,d1x,d1y,d1z,near_crease "
       "for the nearest surface point of each, in order, to stdout");
   points_option->excludes("--json");
-  app.add_option("--fingertip-radius", tip_radius, "fingertip radius (m) for near_crease (default 0.01)")
+  app.add_option("--fingertip-radius", tip_radius,
+                 "fingertip radius (m) for near_crease, which looks as far as the planner does: half of it "
+                 "(default 0.01)")
       ->check(CLI::PositiveNumber);
   if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-inspect")) return *code;
   return grasp::io::RunTool("grasp-inspect", [&]() -> int {
@@ -70,10 +73,12 @@ int main(int argc, char** argv) {
       const std::vector<Eigen::Vector3d> points = ReadPoints(points_path);
       const grasp::geometry::SurfaceQuery query(loaded.mesh);
       const grasp::geometry::CurvatureEstimator curvature(loaded.mesh);
+      grasp::planner::HandModel hand;  // the planner's crease rule for this tip
+      hand.tip_radius = tip_radius;
       std::string out = "x,y,z,nx,ny,nz,k1,k2,d1x,d1y,d1z,near_crease\n";
       char row[512];
       for (const Eigen::Vector3d& p : points) {
-        const auto g = grasp::geometry::DescribeSurfaceAt(query, curvature, p, tip_radius);
+        const auto g = grasp::geometry::DescribeSurfaceAt(query, curvature, p, hand.crease_reach());
         const auto& c = g.curvature;
         const Eigen::Vector3d& q = g.projection.p_OS;
         std::snprintf(row, sizeof row, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d\n", q.x(), q.y(),

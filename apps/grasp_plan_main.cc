@@ -1,6 +1,7 @@
 // grasp-plan MESH [options]: ranked, collision-free equilibrium grasps of a mesh.
-// Exit codes: 0 grasps found; 3 none found (the output says why); 2 bad input (one line on
-// stderr, nothing on stdout, no output file); 1 internal error.
+// Exit codes: 0 a stable grasp found; 3 none found, none stable, or the time limit (the
+// output says why); 2 bad input (one line on stderr, nothing on stdout, no output file);
+// 1 internal error.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -41,12 +42,13 @@ struct Run {
 void LoadAndPlan(Run* run, const std::string& path, const grasp::geometry::MeshLoadOptions& load,
                  const grasp::planner::HandModel& hand, grasp::planner::GraspPlanRequest request, bool show_progress,
                  std::chrono::steady_clock::time_point start) {
-  request.on_stage = [run, show_progress](const std::string& stage) {
+  request.on_stage = [run, show_progress](grasp::planner::PlanStage stage) {
+    const std::string name = grasp::planner::ToString(stage);
     {
       const std::lock_guard<std::mutex> lock(run->mutex);
-      run->stage = stage == "prepare" ? "preparing the mesh" : "in stage " + stage;
+      run->stage = stage == grasp::planner::PlanStage::kPrepare ? "preparing the mesh" : "in stage " + name;
     }
-    if (show_progress) std::cerr << "\rgrasp-plan: " << stage << "...      " << std::flush;
+    if (show_progress) std::cerr << "\rgrasp-plan: " << name << "...      " << std::flush;
   };
   if (request.time_limit > 0)  // the limit covers loading too
     request.deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -86,7 +88,7 @@ std::shared_ptr<Run> RunWithTimeLimit(const std::string& path, const grasp::geom
   // The worker keeps `run` alive; the caller gets a stand-in and ends the process.
   auto stand_in = std::make_shared<Run>();
   stand_in->abandoned = true;
-  stand_in->result.status = grasp::planner::GraspPlanStatus::kNoGrasp;
+  stand_in->result.status = grasp::planner::GraspPlanStatus::kTimeLimit;
   stand_in->result.stats.time_limit_reached = true;
   std::ostringstream message;
   message << "time limit (" << seconds << " s) reached while " << run->stage
@@ -124,8 +126,10 @@ int main(int argc, char** argv) {
                  "write the mesh with every reported grasp's fingertips and links (nodes grasp1, grasp2, ...) "
                  "as .glb (any glTF viewer), .ply, .stl or .obj");
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
-  app.footer("Exit codes: 0 grasps found; 3 none found (stderr and the output say why); 2 bad input (one line "
-             "on stderr, nothing on stdout, no file written); 1 internal error.");
+  app.footer("Exit codes: 0 a stable grasp found (status success); 3 none found, none stable, or the time "
+             "limit (status no_grasp, no_stable_grasp, time_limit; stderr and the output say why, and any grasps "
+             "found are written); 2 bad input (one line on stderr, nothing on stdout, no file written); 1 internal "
+             "error.");
   if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-plan")) return *code;
 
   const bool show_progress = !quiet && isatty(STDERR_FILENO);
@@ -150,6 +154,7 @@ int main(int argc, char** argv) {
     for (const std::string& w : loaded.report.warnings) std::cerr << "grasp-plan: warning: " << mesh_path << ": " << w << "\n";
     for (const std::string& w : result.mesh_report.warnings)
       std::cerr << "grasp-plan: warning: " << mesh_path << ": " << w << "\n";
+    for (const std::string& w : result.warnings) std::cerr << "grasp-plan: warning: " << mesh_path << ": " << w << "\n";
 
     const grasp::io::PlannedMeshInfo info{mesh_path, load.scale_to_m, static_cast<long>(loaded.mesh.num_faces())};
     const std::string document = format == "csv" ? grasp::io::PlanToCsv(result)
@@ -158,8 +163,9 @@ int main(int argc, char** argv) {
       std::vector<grasp::geometry::SceneFinger> fingers;
       for (std::size_t g = 0; g < result.grasps.size(); ++g)
         for (std::size_t i = 0; i < result.grasps[g].contacts.size(); ++i)
-          fingers.push_back({result.grasps[g].fingertip_centers[i], result.grasps[g].approach[i], hand.tip_radius,
-                             hand.link_radius, hand.link_length, static_cast<int>(g + 1)});
+          // The link runs from the tip centre out of the object: against the approach.
+          fingers.push_back({result.grasps[g].fingertip_centers[i], -result.grasps[g].approach[i], hand.tip_radius,
+                             hand.finger_link_radius(), hand.link_length, static_cast<int>(g + 1)});
       grasp::io::WriteFileAtomically(scene_path, grasp::geometry::ExportGraspScene(loaded.mesh, fingers, scene_format));
     }
     if (!output_path.empty()) {

@@ -19,7 +19,7 @@ json Finite(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 }  // namespace
 
 planner::HandModel ParseHandJson(const std::string& text, const std::string& source,
-                                 const planner::HandModel& defaults) {
+                                 const planner::HandModel& defaults, bool validate) {
   json j;
   try {
     j = json::parse(text);
@@ -46,10 +46,15 @@ planner::HandModel ParseHandJson(const std::string& text, const std::string& sou
   }
   if (j.contains("stiffness")) hand.stiffness = ReadVector<3>(j["stiffness"], source, "stiffness");
   number("grip_force", &hand.grip_force);
-  number("link_radius", &hand.link_radius);
+  auto optional_number = [&](const char* key, std::optional<double>* out) {
+    if (!j.contains(key)) return;
+    if (j[key].is_null()) out->reset();  // null: the default that follows the tip radius
+    else *out = ReadNumber(j[key], source, key);
+  };
+  optional_number("link_radius", &hand.link_radius);
   number("link_length", &hand.link_length);
   number("max_span", &hand.max_span);
-  number("min_spacing", &hand.min_spacing);
+  optional_number("min_spacing", &hand.min_spacing);
   if (j.contains("friction")) {
     if (j["friction"].is_null()) hand.friction.reset();
     else hand.friction = ReadNumber(j["friction"], source, "friction");
@@ -67,6 +72,7 @@ planner::HandModel ParseHandJson(const std::string& text, const std::string& sou
       hand.table = plane;
     }
   }
+  if (!validate) return hand;
   try {
     planner::ValidateHand(hand);
   } catch (const std::invalid_argument& e) {
@@ -82,10 +88,10 @@ json HandToJson(const planner::HandModel& hand) {
   j["tip_curvature"] = hand.fingertip_curvature();
   j["stiffness"] = Vec(hand.stiffness);
   j["grip_force"] = hand.grip_force;
-  j["link_radius"] = hand.link_radius;
+  j["link_radius"] = hand.finger_link_radius();
   j["link_length"] = hand.link_length;
   j["max_span"] = hand.max_span;
-  j["min_spacing"] = hand.min_spacing;
+  j["min_spacing"] = hand.min_tip_spacing();
   j["friction"] = hand.friction ? json(*hand.friction) : json(nullptr);
   j["table"] = hand.table ? json{{"normal", Vec(hand.table->nhat)}, {"offset", hand.table->offset}} : json(nullptr);
   return j;
@@ -108,6 +114,7 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
   j["hand"] = HandToJson(hand);
   j["request"] = {{"max_candidates", request.max_candidates},
                   {"top_k", request.top_k},
+                  {"min_separation", request.min_separation ? *request.min_separation : hand.tip_radius},
                   {"seed", request.seed},
                   {"time_limit", request.time_limit},
                   {"target_sites", request.target_sites},
@@ -146,6 +153,11 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
   };
   j["grasps"] = grasps_to_json(result.grasps);
   j["frictional_grasps"] = grasps_to_json(result.frictional_grasps);
+  json recommended = json::array();
+  for (const planner::GraspReference& r : result.recommended)
+    recommended.push_back({{"list", planner::ToString(r.list)}, {"rank", r.index + 1}});
+  j["recommended"] = recommended;
+  j["warnings"] = result.warnings;
   const planner::GraspPlanStats& s = result.stats;
   json sites_rejected = json::object(), rejected = json::object(), seconds = json::object();
   json frictional_rejected = json::object();
@@ -160,7 +172,8 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
                 {"frictional_candidates_ranked", s.frictional_candidates_ranked},
                 {"frictional_candidates_stable", s.frictional_candidates_stable},
                 {"frictional_candidates_rejected", frictional_rejected}, {"budget_reached", s.budget_reached},
-                {"time_limit_reached", s.time_limit_reached}, {"seconds", seconds}};
+                {"time_limit_reached", s.time_limit_reached}, {"frictional_ran", s.frictional_ran},
+                {"seconds", seconds}};
   return j;
 }
 
@@ -233,11 +246,20 @@ std::string FormatPlanTable(const planner::GraspPlanResult& result, int rows) {
   const planner::GraspPlanStats& s = result.stats;
   out << "status: " << planner::ToString(result.status);
   if (!result.message.empty()) out << " (" << result.message << ")";
-  out << "\nreference point (volume centroid): [" << result.reference_point.transpose()
+  out << "\nreference point ("
+      << (result.mesh_report.centroid_is_volumetric ? "volume centroid" : "surface centroid: the mesh is not closed")
+      << "): [" << result.reference_point.transpose()
       << "] m, characteristic length L = " << result.characteristic_length << " m\n";
   out << "contact sites: " << s.sites_usable << " usable of " << s.sites_sampled << "; contact sets proposed: "
       << s.proposals << "; equilibrium candidates ranked: " << s.candidates_ranked << " (" << s.candidates_stable
-      << " frictionless-stable)\n\n";
+      << " frictionless-stable)\n";
+  out << "recommended order (stable grasps; frictionless-stable first, then stable with friction):";
+  if (result.recommended.empty()) out << " none";
+  for (std::size_t i = 0; i < result.recommended.size() && static_cast<int>(i) < rows; ++i) {
+    const planner::GraspReference& r = result.recommended[i];
+    out << (i ? ", " : " ") << (r.list == planner::GraspList::kFrictional ? "frictional #" : "#") << r.index + 1;
+  }
+  out << "\n\n";
   FormatRows(out, result.grasps, rows, false);
   if (!result.frictional_grasps.empty() || s.frictional_candidates_ranked > 0) {
     out << "\nfrictional grasps (forces inside the friction cones, ranked by H^r): "

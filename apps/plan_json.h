@@ -11,9 +11,11 @@
 namespace grasp::io {
 
 /// Parses a hand file; strict as ParseGraspJson(). Fields absent keep `defaults`.
-/// @throws std::invalid_argument naming the file and field; also for an invalid hand.
+/// @param validate  false leaves ValidateHand() to the caller (who may change fields first).
+/// @throws std::invalid_argument naming the file and field; with `validate`, also for an
+///   invalid hand.
 planner::HandModel ParseHandJson(const std::string& text, const std::string& source,
-                                 const planner::HandModel& defaults = {});
+                                 const planner::HandModel& defaults = {}, bool validate = true);
 
 nlohmann::json HandToJson(const planner::HandModel& hand);
 
@@ -27,7 +29,8 @@ struct PlannedMeshInfo {
 /// The whole plan (docs/grasp-plan.md): mesh, hand, request, reference point, L, the
 /// grasps best first (each with `contacts`, `reference_point` and `characteristic_length`
 /// in the grasp-file schema, so it can be fed back to grasp-stability, and the
-/// `grasp-stability --json` keys), and stats.
+/// `grasp-stability --json` keys), the recommended order over both lists, warnings, and
+/// stats.
 nlohmann::json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& mesh,
                           const planner::HandModel& hand, const planner::GraspPlanRequest& request);
 

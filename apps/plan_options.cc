@@ -1,6 +1,8 @@
 #include "apps/plan_options.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "apps/file_io.h"
 #include "apps/plan_json.h"
@@ -14,13 +16,22 @@ void AddPlanOptions(CLI::App& app, PlanOptions& o) {
   app.add_option("--stiffness", o.stiffness, "contact springs k_n [k_1 k_2], N/m (default 1000 1000 1000)")
       ->expected(1, 3);
   app.add_option("--force", o.force, "grip force: the mean normal force, N (default 5)");
-  app.add_option("--link-radius", o.link_radius, "finger link capsule radius, m (default 0.007)");
+  app.add_option("--link-radius", o.link_radius, "finger link capsule radius, m (default 0.7 x the tip radius)");
   app.add_option("--link-length", o.link_length, "finger link length behind the tip, m (default 0.1)");
   app.add_option("--span", o.span, "largest distance between fingertip centres, m (default 0.25)");
   app.add_option("--friction", o.friction, "friction coefficient mu >= 0, reported with the hand (default none)");
-  app.add_option("--table", o.table_z, "a table at z = Z (m, +z up) that fingers must stay above");
+  auto* table = app.add_option("--table", o.table_z,
+                               "a table the fingers must stay above: the plane n . x = OFFSET (m), n from "
+                               "--table-normal (default +z up)");
+  app.add_option("--table-normal", o.table_normal, "the table's up direction in the mesh's frame (3 numbers; "
+                                                   "normalised), e.g. 0 1 0 for a y-up mesh")
+      ->expected(3)
+      ->needs(table);
   app.add_option("--candidates", o.candidates, "equilibrium candidates to rank (default 20000)");
-  app.add_option("--top", o.top, "grasps to report (default 10)");
+  app.add_option("--top", o.top, "grasps to report per list (default 10); the first k are the same for any --top");
+  app.add_option("--min-separation", o.min_separation,
+                 "no two reported grasps have all contacts closer than this, m (default: the tip radius; 0 allows "
+                 "near-duplicates)");
   app.add_option("--seed", o.seed, "random seed >= 0 (default 1); the same seed gives the same output")
       ->check(CLI::Validator(
           [](std::string& text) { return text.empty() || text[0] == '-' ? std::string("must be an integer >= 0") : ""; },
@@ -33,14 +44,9 @@ void AddPlanOptions(CLI::App& app, PlanOptions& o) {
 
 planner::HandModel MakeHand(const PlanOptions& o) {
   planner::HandModel hand;
-  if (!o.hand_path.empty()) hand = ParseHandJson(ReadTextFile(o.hand_path), o.hand_path, hand);
+  if (!o.hand_path.empty()) hand = ParseHandJson(ReadTextFile(o.hand_path), o.hand_path, hand, /*validate=*/false);
   if (o.fingers) hand.fingers = *o.fingers;
-  if (o.tip_radius) {
-    hand.tip_radius = *o.tip_radius;
-    // Keep the default link and spacing proportionate to a changed tip.
-    if (o.hand_path.empty() && !o.link_radius) hand.link_radius = 0.7 * *o.tip_radius;
-    if (o.hand_path.empty()) hand.min_spacing = std::max(hand.min_spacing, 2.5 * *o.tip_radius);
-  }
+  if (o.tip_radius) hand.tip_radius = *o.tip_radius;
   if (!o.stiffness.empty()) {
     hand.stiffness.setConstant(o.stiffness[0]);
     for (std::size_t i = 1; i < o.stiffness.size(); ++i) hand.stiffness[static_cast<Eigen::Index>(i)] = o.stiffness[i];
@@ -50,8 +56,23 @@ planner::HandModel MakeHand(const PlanOptions& o) {
   if (o.link_length) hand.link_length = *o.link_length;
   if (o.span) hand.max_span = *o.span;
   if (o.friction) hand.friction = *o.friction;
-  if (o.table_z) hand.table = planner::TablePlane{Eigen::Vector3d::UnitZ(), *o.table_z};
-  planner::ValidateHand(hand);
+  if (o.table_z) {
+    Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+    if (!o.table_normal.empty()) {
+      up = Eigen::Vector3d(o.table_normal[0], o.table_normal[1], o.table_normal[2]);
+      if (!up.allFinite() || !(up.norm() > 0))
+        throw std::invalid_argument("--table-normal " + std::to_string(up.x()) + " " + std::to_string(up.y()) + " " +
+                                    std::to_string(up.z()) + ": must be a finite, non-zero direction");
+      up.normalize();
+    }
+    hand.table = planner::TablePlane{up, *o.table_z};
+  }
+  try {
+    planner::ValidateHand(hand);
+  } catch (const std::invalid_argument& e) {
+    if (o.hand_path.empty()) throw;
+    throw std::invalid_argument(o.hand_path + " (with the command-line flags): " + e.what());
+  }
   return hand;
 }
 
@@ -59,6 +80,7 @@ planner::GraspPlanRequest MakeRequest(const PlanOptions& o) {
   planner::GraspPlanRequest request;
   request.max_candidates = o.candidates;
   request.top_k = o.top;
+  request.min_separation = o.min_separation;
   request.seed = o.seed;
   request.threads = o.threads;
   request.time_limit = o.time_limit;

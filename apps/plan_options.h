@@ -18,8 +18,9 @@ namespace grasp::io {
 struct PlanOptions {
   std::string hand_path;
   std::optional<int> fingers;
-  std::optional<double> tip_radius, force, friction, table_z, link_radius, link_length, span;
+  std::optional<double> tip_radius, force, friction, table_z, link_radius, link_length, span, min_separation;
   std::vector<double> stiffness;
+  std::vector<double> table_normal;  ///< with --table: its up direction (3 numbers; default 0 0 1).
   int candidates{planner::GraspPlanRequest{}.max_candidates};
   int top{planner::GraspPlanRequest{}.top_k};
   std::uint64_t seed{planner::GraspPlanRequest{}.seed};
@@ -32,7 +33,8 @@ struct PlanOptions {
 /// Adds the hand, request and unit flags (--hand, --fingers, ..., --units, --scale) to `app`.
 void AddPlanOptions(CLI::App& app, PlanOptions& options);
 
-/// The hand: defaults, then the hand file, then the flags.
+/// The hand: defaults, then the hand file, then the flags; validated once, after the flags
+/// apply (the rules that follow the tip radius are the hand's own, HandModel).
 /// @throws std::invalid_argument naming the file, field or flag for an invalid hand.
 planner::HandModel MakeHand(const PlanOptions& options);
 

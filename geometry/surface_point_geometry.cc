@@ -8,12 +8,12 @@ Eigen::Vector3d FaceNormal(const TriangleMesh& mesh, Eigen::Index f) {
 }
 
 SurfacePointGeometry DescribeSurfaceAt(const SurfaceQuery& query, const CurvatureEstimator& curvature,
-                                       const Eigen::Vector3d& p, double fingertip_radius) {
+                                       const Eigen::Vector3d& p, double crease_reach) {
   SurfacePointGeometry g;
   g.projection = query.Project(p);
   const Eigen::Vector3d facing = FaceNormal(query.mesh(), g.projection.face);
   g.curvature = curvature.At(g.projection.p_OS, &facing);
-  g.near_crease = query.NearCrease(g.projection.p_OS, fingertip_radius, &g.curvature.nhat);
+  g.near_crease = query.NearCrease(g.projection.p_OS, crease_reach, &g.curvature.nhat);
   return g;
 }
 

@@ -6,6 +6,12 @@ add_library(grasp_planner
   force_balance.cc
   surface_refinement.cc
   contact_sets.cc
+  rejection.cc
+  object_model.cc
+  placement.cc
+  candidate_ranking.cc
+  candidate_proposals.cc
+  grasp_selection.cc
   grasp_planner.cc)
 add_library(grasp::planner ALIAS grasp_planner)
 target_include_directories(grasp_planner PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)

@@ -40,7 +40,7 @@ void SortUniqueShuffle(std::vector<ContactSet>* sets, long max_sets, std::uint64
 /// The span and spacing limits between fingertip centres.
 bool CentresCompatible(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const HandModel& hand) {
   const double d = (a - b).norm();
-  return d >= hand.min_spacing && d <= hand.max_span;
+  return d >= hand.min_tip_spacing() && d <= hand.max_span;
 }
 
 /// Whether unit normals can nearly balance with positive weights (within `loose` rad).
@@ -138,7 +138,7 @@ std::vector<ContactSet> ProposeConcurrentSets(const std::vector<ContactSite>& si
   const long per_cell = std::max<long>(32, 4 * options.max_proposals / static_cast<long>(cells.size()));
   const long total_limit = 2 * options.max_proposals;
   std::vector<Eigen::Vector3d> centre(sites.size());
-  for (std::size_t i = 0; i < sites.size(); ++i) centre[i] = sites[i].p_OC + hand.tip_radius * sites[i].nhat_C;
+  for (std::size_t i = 0; i < sites.size(); ++i) centre[i] = hand.FingertipCentre(sites[i].p_OC, sites[i].nhat_C);
 
   // Cells are independent: each fills its own list, in parallel, and the lists are joined
   // in cell order, so the result does not depend on the thread count.
@@ -211,8 +211,8 @@ std::vector<ContactSet> CombineSets(const std::vector<ContactSite>& sites, const
     for (int j = 0; j < b.size; ++j) {
       for (int i = 0; i < a.size; ++i) {
         if (a.site[i] == b.site[j]) return;
-        const Eigen::Vector3d ca = sites[a.site[i]].p_OC + hand.tip_radius * sites[a.site[i]].nhat_C;
-        const Eigen::Vector3d cb = sites[b.site[j]].p_OC + hand.tip_radius * sites[b.site[j]].nhat_C;
+        const Eigen::Vector3d ca = hand.FingertipCentre(sites[a.site[i]].p_OC, sites[a.site[i]].nhat_C);
+        const Eigen::Vector3d cb = hand.FingertipCentre(sites[b.site[j]].p_OC, sites[b.site[j]].nhat_C);
         if (!CentresCompatible(ca, cb, hand)) return;
       }
       set.site[set.size++] = b.site[j];
@@ -250,7 +250,7 @@ std::vector<ContactSet> MergeParallelPairs(const std::vector<ContactSite>& sites
   for (std::size_t k = 0; k < usable.size(); ++k) points.row(k) = sites[usable[k]].p_OC.transpose();
   const geometry::PointGrid grid(points, search_radius);
   const double cos_loose = std::cos(options.proposal_tilt);
-  auto centre = [&](int i) { return Eigen::Vector3d(sites[i].p_OC + hand.tip_radius * sites[i].nhat_C); };
+  auto centre = [&](int i) { return hand.FingertipCentre(sites[i].p_OC, sites[i].nhat_C); };
   const long limit = 2 * options.max_proposals;
   // Each pair in both orientations: (near, far).
   std::vector<std::array<int, 2>> oriented;
@@ -308,12 +308,12 @@ FingerConflict CheckFingers(const std::vector<Eigen::Vector3d>& c_O, const std::
     for (std::size_t j = i + 1; j < n; ++j) {
       const double d = (c_O[i] - c_O[j]).norm();
       if (d > hand.max_span) return FingerConflict::kSpanExceeded;
-      if (d < hand.min_spacing) return FingerConflict::kTooClose;
+      if (d < hand.min_tip_spacing()) return FingerConflict::kTooClose;
     }
   if (hand.link_length <= 0) return FingerConflict::kFits;  // tips only; spacing ≥ 2r keeps them apart
   std::vector<Eigen::Vector3d> end(n);
   for (std::size_t i = 0; i < n; ++i) end[i] = c_O[i] + hand.link_length * approach[i];
-  const double r = hand.tip_radius, rho = hand.link_radius;
+  const double r = hand.tip_radius, rho = hand.finger_link_radius();
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < n; ++j) {
       if (i == j) continue;

@@ -1,5 +1,6 @@
 #include "planner/contact_sites.h"
 
+#include <algorithm>
 #include <optional>
 
 #include "geometry/surface_point_geometry.h"
@@ -36,20 +37,20 @@ ContactSite Prepare(const geometry::SurfaceSample& sample, const SiteTools& tool
   site.kappa2 = curvature.kappa2;
   const double r = hand.tip_radius;
   const double kappa_f = hand.fingertip_curvature();
-  const Eigen::Vector3d c_O = site.p_OC + r * site.nhat_C;  // fingertip centre
+  const Eigen::Vector3d c_O = hand.FingertipCentre(site.p_OC, site.nhat_C);
   const Eigen::Vector3d link_end = c_O + hand.link_length * site.nhat_C;
   if (!curvature.valid) {
     site.rejection = SiteRejection::kNoCurvature;
-  } else if (tools.query.NearCrease(point, kCreaseReachInTipRadii * r, &site.nhat_C)) {
+  } else if (tools.query.NearCrease(point, hand.crease_reach(), &site.nhat_C)) {
     site.rejection = SiteRejection::kNearCrease;
   } else if (site.kappa2 + kappa_f <= 0 || site.kappa1 + kappa_f <= 0) {
     site.rejection = SiteRejection::kTighterConcavity;
   } else if (tools.clearance.FingertipPenetrates(site.p_OC, site.nhat_C, r, delta)) {
     site.rejection = SiteRejection::kTipPenetrates;
-  } else if (table && (table->SphereHits(c_O, r) || table->CapsuleHits(c_O, link_end, hand.link_radius))) {
+  } else if (table && (table->SphereHits(c_O, r) || table->CapsuleHits(c_O, link_end, hand.finger_link_radius()))) {
     site.rejection = SiteRejection::kBelowTable;
   } else if (hand.link_length > 0 &&
-             tools.clearance.LinkHits(c_O, site.nhat_C, hand.link_radius, hand.link_length)) {
+             tools.clearance.LinkHits(c_O, site.nhat_C, hand.finger_link_radius(), hand.link_length)) {
     site.rejection = SiteRejection::kLinkHits;
   }
   return site;
@@ -66,6 +67,26 @@ std::vector<ContactSite> PrepareContactSites(const std::vector<geometry::Surface
 #pragma omp parallel for schedule(dynamic, 16)
   for (long i = 0; i < n; ++i) sites[i] = Prepare(points[i], tools, hand, table, penetration_tolerance);
   return sites;
+}
+
+SampledSites SampleContactSites(const ObjectModel& object, const HandModel& hand, double spacing,
+                                std::uint64_t seed, double penetration_tolerance,
+                                const std::optional<std::chrono::steady_clock::time_point>& deadline) {
+  const std::vector<geometry::SurfaceSample> points = geometry::SampleSurfacePoissonDisk(object.mesh(), spacing, seed);
+  const SiteTools tools{object.mesh(), object.query(), object.curvature(), object.clearance()};
+  SampledSites out;
+  constexpr std::size_t kBlock = 256;
+  for (std::size_t begin = 0; begin < points.size(); begin += kBlock) {
+    const std::vector<geometry::SurfaceSample> block(
+        points.begin() + static_cast<long>(begin), points.begin() + static_cast<long>(std::min(points.size(), begin + kBlock)));
+    const std::vector<ContactSite> done = PrepareContactSites(block, tools, hand, penetration_tolerance);
+    out.sites.insert(out.sites.end(), done.begin(), done.end());
+    if (deadline && std::chrono::steady_clock::now() > *deadline) {
+      out.time_limit_reached = true;
+      break;
+    }
+  }
+  return out;
 }
 
 }  // namespace grasp::planner

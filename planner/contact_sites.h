@@ -7,6 +7,9 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <chrono>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +18,7 @@
 #include "geometry/surface_query.h"
 #include "geometry/surface_sampling.h"
 #include "planner/hand_model.h"
+#include "planner/object_model.h"
 
 namespace grasp::planner {
 
@@ -22,7 +26,7 @@ namespace grasp::planner {
 enum class SiteRejection {
   kUsable,
   kNoCurvature,       ///< no curvature fit: too few vertices, or a degenerate patch.
-  kNearCrease,        ///< a crease or boundary within kCreaseReachInTipRadii: no smooth contact.
+  kNearCrease,        ///< a crease or boundary within HandModel::crease_reach(): no smooth contact.
   kTighterConcavity,  ///< κ + κ_f ≤ 0: a concavity tighter than the fingertip.
   kTipPenetrates,     ///< the fingertip sphere cuts into the object elsewhere.
   kLinkHits,          ///< the finger link along the approach hits the object.
@@ -43,12 +47,6 @@ struct ContactSite {
   bool usable() const { return rejection == SiteRejection::kUsable; }
 };
 
-/// The crease test looks this many fingertip radii around a contact. A convex crease falls
-/// away from the tip, so only creases near the contact matter; the whole radius would
-/// also flag smooth bodies thinner than the tip (a 9 mm marker under a 10 mm tip, whose
-/// normals turn ±65° within 10 mm) as creased.
-inline constexpr double kCreaseReachInTipRadii = 0.5;
-
 /// The object-side tools a site needs, built once per mesh.
 struct SiteTools {
   const geometry::TriangleMesh& mesh;  ///< oriented outward.
@@ -66,5 +64,17 @@ struct SiteTools {
 std::vector<ContactSite> PrepareContactSites(const std::vector<geometry::SurfaceSample>& samples,
                                              const SiteTools& tools,
                                              const HandModel& hand, double penetration_tolerance);
+
+/// The sites stage: Poisson-disk samples of spacing `spacing` (m) on the object's surface
+/// (seeded), each described and checked once (PrepareContactSites()), in blocks of a few
+/// hundred so that the deadline is checked between them.
+struct SampledSites {
+  std::vector<ContactSite> sites;
+  bool time_limit_reached{false};  ///< the deadline passed; `sites` holds those done by then.
+};
+/// @pre object.plannable().
+SampledSites SampleContactSites(const ObjectModel& object, const HandModel& hand, double spacing,
+                                std::uint64_t seed, double penetration_tolerance,
+                                const std::optional<std::chrono::steady_clock::time_point>& deadline);
 
 }  // namespace grasp::planner

@@ -1,14 +1,15 @@
 #pragma once
 /// @file
-/// The planner: from an object mesh and a hand to ranked, collision-free grasps in
-/// static equilibrium, ranked by the stability of the seed's spring model.
+/// The planner: from an object and a hand to ranked, collision-free grasps in static
+/// equilibrium, ranked by the stability of the seed's spring model.
 ///
-/// Pipeline (docs/planner.md): orient and validate the mesh; sample contact sites
-/// (Poisson disk); per site, once: curvature, crease, fingertip and link clearance;
-/// propose contact sets whose normal lines nearly meet (a voxel grid of the lines) or
-/// that combine antipodal pairs; balance their forces exactly (BalanceForces()); reject
-/// sets that break the hand's limits or whose fingers collide; rank by the frictionless
-/// stiffness λ_min(H^s_L) about the volume centroid, in parallel; analyse the best fully.
+/// PlanGrasps() is a short sequence of stages (docs/grasp-plan.md, "Pipeline"), each in
+/// its own file: prepare the object once (ObjectModel, object_model.h); sample contact
+/// sites and decide per site whether a finger fits (contact_sites.h); propose contact sets
+/// whose normal lines nearly meet or that sum balanced sub-sets (candidate_proposals.h,
+/// contact_sets.h); place, fit and rank them in parallel by λ_min(H^s_L) about the
+/// reference point (placement.h, candidate_ranking.h); place the best exactly on the mesh,
+/// keep distinct ones and analyse them fully (grasp_selection.h).
 
 #include <Eigen/Core>
 #include <array>
@@ -22,6 +23,8 @@
 #include "geometry/mesh_validation.h"
 #include "geometry/triangle_mesh.h"
 #include "planner/hand_model.h"
+#include "planner/object_model.h"
+#include "planner/rejection.h"
 #include "stability/grasp_analysis.h"
 
 namespace grasp::planner {
@@ -29,16 +32,22 @@ namespace grasp::planner {
 struct GraspPlanRequest {
   /// Equilibrium candidates to rank (the budget), > 0.
   int max_candidates{20000};
-  /// Grasps to analyse fully and return, best first, > 0.
+  /// Grasps to return per list, best first, > 0. The first k of a plan with a larger top_k
+  /// are the grasps of a plan with top_k = k (see internal::kSelectionPool).
   int top_k{10};
+  /// No two reported grasps of one list have all their contacts (under the best matching)
+  /// closer than this (m, ≥ 0); default the hand's tip radius. 0 allows duplicates.
+  std::optional<double> min_separation;
   std::uint64_t seed{1};
   /// OpenMP threads; 0 uses OpenMP's default. The output does not depend on it.
   int threads{0};
-  /// Wall-clock limit (s); 0 for none. Sampling stops at it, and the candidates found so
-  /// far are ranked.
+  /// Wall-clock limit (s); 0 for none. The planner checks it between and inside its stages
+  /// (not inside the FCL BVH build); the candidates found by then are ranked, and a plan
+  /// that found none ends with kTimeLimit.
   double time_limit{0};
   /// When set, the time limit ends here instead of time_limit after PlanGrasps() starts: a
   /// caller whose limit covers work before planning (loading the mesh) passes its own end.
+  /// This is the one deadline; time_limit only sets it when it is not given.
   std::optional<std::chrono::steady_clock::time_point> deadline;
   /// Spacing of the contact sites (m); 0 chooses sqrt(area / target_sites), at least half
   /// the fingertip radius.
@@ -51,17 +60,19 @@ struct GraspPlanRequest {
   double penetration_tolerance{2e-4};
   /// Each finger's normal force is at least this fraction of the grip force, in (0, 1].
   double min_force_share{0.1};
-  /// Called from the calling thread as each stage starts ("prepare", "sites", "generate",
-  /// "rank", "analyse"), e.g. to show progress; may be empty.
-  std::function<void(const std::string& stage)> on_stage;
+  /// Called from the calling thread as each stage starts, e.g. to show progress; may be
+  /// empty.
+  std::function<void(PlanStage stage)> on_stage;
 };
 
 /// @throws std::invalid_argument naming the field ("request.top_k = 0: ...").
 void ValidateRequest(const GraspPlanRequest& request);
 
 enum class GraspPlanStatus {
-  kSuccess,          ///< at least one grasp.
+  kSuccess,          ///< the first recommended grasp is stable by its list's criterion.
+  kNoStableGrasp,    ///< grasps found and reported, but none is stable; `message` says why.
   kNoGrasp,          ///< none found; `message` says which stage ran dry.
+  kTimeLimit,        ///< the time limit passed before any grasp was found.
   kInvalidMesh,      ///< the mesh cannot be planned on (no area, degenerate).
 };
 const char* ToString(GraspPlanStatus status);
@@ -85,8 +96,11 @@ struct PlannedGrasp {
   /// normals, and forces tilted by tilt_deg inside the friction cones.
   std::vector<stability::Contact> contacts;
   std::vector<int> sites;                         ///< indices of the contact sites used.
-  std::vector<Eigen::Vector3d> fingertip_centers;  ///< p_OC + r nhat_C (m, in O).
-  std::vector<Eigen::Vector3d> approach;           ///< unit link direction (= nhat_C).
+  std::vector<Eigen::Vector3d> fingertip_centers;  ///< HandModel::FingertipCentre() (m, in O).
+  /// Unit approach directions: the way each fingertip moves to reach its contact, into the
+  /// object (approach · nhat_C < 0; MoveIt's and GPD's convention). Its finger link runs
+  /// from the fingertip centre the other way, -approach, for link_length.
+  std::vector<Eigen::Vector3d> approach;
   std::vector<double> tilt_deg;  ///< see `contacts` (deg).
   CandidateFamily family{CandidateFamily::kConcurrent};
   /// The sort key (N/m): λ_min(H^s_L) on the ranked modes for frictionless grasps,
@@ -113,16 +127,33 @@ struct GraspPlanStats {
   std::vector<std::pair<std::string, long>> frictional_candidates_rejected;
   bool time_limit_reached{false};
   bool budget_reached{false};
-  /// Seconds per stage: prepare (orient, BVH, curvature tools, sampling), sites, generate,
-  /// rank, analyse, with friction rank_frictional and analyse_frictional, and total.
+  /// With a friction coefficient the frictional stages ran.
+  bool frictional_ran{false};
+  /// Seconds per stage (ToString(PlanStage)), and "total": prepare only when the plan built
+  /// the object (PlanGrasps() from a mesh), then sites, generate, rank, analyse, and with
+  /// friction rank_frictional and analyse_frictional.
   std::vector<std::pair<std::string, double>> seconds;
 };
 
-/// Every reason GraspPlanStats::candidates_rejected and frictional_candidates_rejected can
-/// name, in a fixed order: per candidate (no equilibrium within the tilt, outside the
-/// friction cones, span, spacing, fingers colliding), then the re-checks of the reported
-/// grasps as placed ("final_..."). Tables with one column per reason use this list.
+/// ToString() of every CandidateRejection, in the enum's order: the names that
+/// GraspPlanStats::candidates_rejected and frictional_candidates_rejected can hold. Tables
+/// with one column per reason use this list.
 const std::vector<std::string>& CandidateRejectionReasons();
+
+/// The two lists of a plan.
+enum class GraspList {
+  kFrictionless,  ///< GraspPlanResult::grasps, ranked by H^s.
+  kFrictional,    ///< GraspPlanResult::frictional_grasps, ranked by H^r.
+};
+/// "grasps", "frictional_grasps": the lists' names in the plan JSON.
+const char* ToString(GraspList list);
+
+/// One grasp of a plan: its list and its 0-based index there.
+struct GraspReference {
+  GraspList list{GraspList::kFrictionless};
+  int index{0};
+  bool operator==(const GraspReference& o) const { return list == o.list && index == o.index; }
+};
 
 struct GraspPlanResult {
   GraspPlanStatus status{GraspPlanStatus::kNoGrasp};
@@ -131,19 +162,39 @@ struct GraspPlanResult {
   /// With hand.friction > 0: contacts on the sites with their own normals and forces
   /// inside the friction cones (tangential parts, so H^s is undefined), best first by H^r.
   std::vector<PlannedGrasp> frictional_grasps;
+  /// The order to execute grasps in, over both lists (internal::RecommendedOrder()): the
+  /// frictionless grasps stable with or without friction, best λ_min(H^s) first; then, with
+  /// a friction coefficient, the grasps stable with friction, best λ_min(H^r) first. Only
+  /// stable grasps; kSuccess exactly when it is not empty.
+  std::vector<GraspReference> recommended;
+  /// Conditions a user should hear of (a table that cuts the object, an area centroid for
+  /// an open mesh, ...); not errors.
+  std::vector<std::string> warnings;
   /// Of the mesh planned on: oriented, and split flat first if its mean edge exceeded the
   /// fingertip radius (then `triangles` exceeds the input's; see PlanGrasps()).
   geometry::MeshReport mesh_report;
-  Eigen::Vector3d reference_point{Eigen::Vector3d::Zero()};  ///< the volume centroid (m, in O).
+  /// The reference point of the stiffness (m, in O): ObjectModel::reference_point(), the
+  /// volume centroid of a closed mesh, the area centroid of an open one.
+  Eigen::Vector3d reference_point{Eigen::Vector3d::Zero()};
   double characteristic_length{0};  ///< L (m), one for all grasps.
   GraspPlanStats stats;
   bool is_success() const { return status == GraspPlanStatus::kSuccess; }
+  /// The grasp a reference names. @pre the reference is of this result.
+  const PlannedGrasp& at(const GraspReference& r) const {
+    return r.list == GraspList::kFrictionless ? grasps.at(r.index) : frictional_grasps.at(r.index);
+  }
 };
 
-/// Plans grasps of `hand` on an object mesh (metres, in O) held in memory, e.g. from
-/// geometry::LoadMesh() or geometry::MakeMesh(). The mesh is copied and oriented.
+/// Plans grasps of `hand` on a prepared object. The object is only read, so one object may
+/// serve several hands, requests and tables, and concurrent calls.
 /// @throws std::invalid_argument for an invalid hand or request (ValidateHand(),
-///   ValidateRequest()). Expected outcomes (no grasp) are in the result's status.
+///   ValidateRequest()). Expected outcomes (no grasp, no stable grasp, the time limit) are
+///   in the result's status.
+GraspPlanResult PlanGrasps(const ObjectModel& object, const HandModel& hand, const GraspPlanRequest& request = {});
+
+/// Prepares `mesh` (m, in O; e.g. from geometry::LoadMesh() or geometry::MakeMesh()) as an
+/// ObjectModel with max_mean_edge = hand.tip_radius, then plans on it; the time limit
+/// covers the preparation, whose seconds are the stats' "prepare".
 GraspPlanResult PlanGrasps(const geometry::TriangleMesh& mesh, const HandModel& hand,
                            const GraspPlanRequest& request = {});
 

@@ -16,11 +16,24 @@ struct TablePlane {
   double offset{0.0};
 };
 
-/// A hand of `fingers` identical fingers. Defaults suit a common three-finger hand.
+/// The defaults that follow a changed fingertip: a link of 0.7 tip radii (thinner than the
+/// tip it carries) and a spacing of 2.2 tip radii (two tips 0.2 r apart).
+inline constexpr double kLinkRadiusInTipRadii = 0.7;
+inline constexpr double kMinSpacingInTipRadii = 2.2;
+/// The crease test looks this many fingertip radii around a contact. A convex crease falls
+/// away from the tip, so only creases near the contact matter; the whole radius would
+/// also flag smooth bodies thinner than the tip (a 9 mm marker under a 10 mm tip, whose
+/// normals turn ±65° within 10 mm) as creased.
+inline constexpr double kCreaseReachInTipRadii = 0.5;
+
+/// A hand of `fingers` identical fingers. Defaults suit a common three-finger hand. The
+/// hand owns its geometry rules (FingertipCentre(), crease_reach(), and the defaults of
+/// the link radius and the spacing, which follow the tip radius), so a library user and a
+/// command-line user get the same hand from the same fields.
 struct HandModel {
   int fingers{3};  ///< 2 to 5.
   /// Fingertip sphere radius (m), > 0: the collision body, tangent to the object at the
-  /// contact, centred at p_OC + tip_radius nhat_C.
+  /// contact, centred at FingertipCentre().
   double tip_radius{0.010};
   /// Fingertip curvature κ_f for the spring model (1/m): default 1 / tip_radius (a
   /// sphere). A negative value models a cup of radius -1/κ_f; collisions are still
@@ -32,15 +45,16 @@ struct HandModel {
   /// The grip force (N), > 0: the mean normal force of the fingers; the equilibrium force
   /// distribution is scaled to it.
   double grip_force{5.0};
-  /// Finger link: a capsule of this radius (m) from the fingertip centre along the
-  /// approach direction (the contact's outward normal) for link_length (m). The radius
-  /// must be below tip_radius (the link is thinner than the tip it carries).
-  double link_radius{0.007};
+  /// Finger link: a capsule of this radius (m) from the fingertip centre along the link
+  /// axis (the contact's outward normal) for link_length (m). Below tip_radius (the link
+  /// is thinner than the tip it carries); default kLinkRadiusInTipRadii × tip_radius.
+  std::optional<double> link_radius;
   double link_length{0.10};
   /// Largest distance between two fingertip centres (m).
   double max_span{0.25};
-  /// Smallest distance between two fingertip centres (m), ≥ 2 tip_radius.
-  double min_spacing{0.022};
+  /// Smallest distance between two fingertip centres (m), ≥ 2 tip_radius; default
+  /// kMinSpacingInTipRadii × tip_radius.
+  std::optional<double> min_spacing;
   /// Coulomb friction coefficient μ ≥ 0, when the contacts have friction: the planner then
   /// also returns frictional grasps (forces inside the friction cones, ranked by H^r) and
   /// the Ferrari–Canny ε of every grasp.
@@ -49,9 +63,22 @@ struct HandModel {
 
   /// κ_f: tip_curvature, or 1 / tip_radius.
   double fingertip_curvature() const { return tip_curvature ? *tip_curvature : 1.0 / tip_radius; }
+  /// The link radius in force (m).
+  double finger_link_radius() const { return link_radius ? *link_radius : kLinkRadiusInTipRadii * tip_radius; }
+  /// The spacing in force (m).
+  double min_tip_spacing() const { return min_spacing ? *min_spacing : kMinSpacingInTipRadii * tip_radius; }
+  /// How far around a contact a crease rules it out (m): kCreaseReachInTipRadii × tip_radius.
+  double crease_reach() const { return kCreaseReachInTipRadii * tip_radius; }
+  /// The centre of the fingertip's collision sphere touching the object at p_OC (m, in O)
+  /// with unit outward normal nhat_C: p_OC + tip_radius nhat_C. (The spring model's
+  /// curvature centre p_OC + nhat_C / κ_f differs from it for a cup, κ_f < 0.)
+  Eigen::Vector3d FingertipCentre(const Eigen::Vector3d& p_OC, const Eigen::Vector3d& nhat_C) const {
+    return p_OC + tip_radius * nhat_C;
+  }
 };
 
-/// Checks every field.
+/// Checks every field, the fingertip radius first, so that a radius in the wrong unit is
+/// named rather than a field derived from it.
 /// @throws std::invalid_argument naming the field and its value (e.g. "hand.fingers = 7:
 ///   must be 2 to 5").
 void ValidateHand(const HandModel& hand);

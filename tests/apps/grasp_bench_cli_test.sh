@@ -32,8 +32,9 @@ if [ "$(run "$data" "${opts[@]}" --out "$tmp/all.csv" --json "$tmp/all.json")" -
              and ([.rows[].file] == ["broken.obj","sub/ycb_005_tomato_soup_can.obj","ycb_006_mustard_bottle.obj",
                                      "ycb_014_lemon.obj","ycb_058_golf_ball.obj","ycb_077_rubiks_cube.obj"])
              and (.rows[0].status == "load_error") and (.rows[0].message | test("broken.obj"))
-             and ([.rows[1:][] | .status == "success" and .equilibrium_kept == 400 and .peak_rss_mib > 1
+             and ([.rows[1:][] | .equilibrium_kept == 400 and .peak_rss_mib > 1
                    and .total_seconds > 0 and .grasps == 3] | all)
+             and ([.rows[1:][] | .status] == ["success","success","no_stable_grasp","no_stable_grasp","success"])
              and .summary.meshes == 6 and .summary.status.load_error == 1
              and (.summary.failed | length) == 1' "$tmp/all.json" >/dev/null; then
   ok

@@ -169,7 +169,7 @@ start=$(date +%s%N)
 code=$(run "$tmp/large.ply" --time-limit 0.1 -o "$tmp/limited.json")
 elapsed_ms=$((($(date +%s%N) - start) / 1000000))
 if [ "$code" -eq 3 ] && [ "$elapsed_ms" -lt 1500 ] && grep -q "time limit (0.1 s) reached while" "$tmp/err" \
-   && jq -e '.status == "no_grasp" and .stats.time_limit_reached and (.message | test("time limit"))' \
+   && jq -e '.status == "time_limit" and .stats.time_limit_reached and (.message | test("time limit"))' \
         "$tmp/limited.json" >/dev/null; then
   ok
 else

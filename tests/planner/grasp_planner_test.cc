@@ -84,13 +84,13 @@ void CheckGraspsIndependently(const TriangleMesh& input, const HandModel& hand, 
       EXPECT_GE(BruteForceNearest(mesh, centre).distance, r - request.penetration_tolerance - 1e-12);
       // The link keeps its radius from the object along its axis.
       for (int k = 0; k <= 10; ++k) {
-        const Vector3d q = centre + (hand.link_length * k / 10.0) * grasp.approach[i];
-        EXPECT_GE(BruteForceNearest(mesh, q).distance, hand.link_radius - 1e-12) << "link point " << k;
+        const Vector3d q = centre - (hand.link_length * k / 10.0) * grasp.approach[i];  // the link: out of the object
+        EXPECT_GE(BruteForceNearest(mesh, q).distance, hand.finger_link_radius() - 1e-12) << "link point " << k;
       }
       // Fingers apart, within the span.
       for (std::size_t j = 0; j < i; ++j) {
         const double d = (grasp.fingertip_centers[i] - grasp.fingertip_centers[j]).norm();
-        EXPECT_GE(d, hand.min_spacing);
+        EXPECT_GE(d, hand.min_tip_spacing());
         EXPECT_LE(d, hand.max_span);
       }
     }
@@ -128,13 +128,17 @@ TriangleMesh Ellipsoid(int n = 24) {
   return Scaled(geometry::testing::MakeCubeSphere(n), Vector3d(0.05, 0.035, 0.03));
 }
 
-/// Plans with the default request but `top_k`, expects success, and re-checks every grasp
+/// Plans with the default request but `top_k`, expects `status` with grasps (success: a
+/// stable one first; no_stable_grasp: grasps, none stable), and re-checks every grasp
 /// independently (normals within 6° of the faces').
-GraspPlanResult PlanAndCheck(const TriangleMesh& mesh, const HandModel& hand, int top_k) {
+GraspPlanResult PlanAndCheck(const TriangleMesh& mesh, const HandModel& hand, int top_k,
+                             GraspPlanStatus status = GraspPlanStatus::kSuccess) {
   GraspPlanRequest request;
   request.top_k = top_k;
   GraspPlanResult result = PlanGrasps(mesh, hand, request);
-  EXPECT_TRUE(result.is_success()) << result.message;
+  EXPECT_EQ(result.status, status) << ToString(result.status) << ": " << result.message;
+  EXPECT_FALSE(result.grasps.empty() && result.frictional_grasps.empty());
+  EXPECT_EQ(result.is_success(), !result.recommended.empty());
   CheckPlanIndependently(mesh, hand, request, result, 6.0);
   return result;
 }
@@ -143,7 +147,7 @@ TEST(GraspPlannerTest, SphereGraspsHaveThreeFreeRotations) {
   // A sphere's surface is unchanged by any rotation about its centre, so the frictionless
   // stiffness has three zero rotational modes there, whatever the contacts.
   const TriangleMesh sphere = Scaled(geometry::testing::MakeCubeSphere(24), Vector3d::Constant(0.04));
-  const GraspPlanResult result = PlanAndCheck(sphere, HandModel{}, 8);
+  const GraspPlanResult result = PlanAndCheck(sphere, HandModel{}, 8, GraspPlanStatus::kNoStableGrasp);
   ASSERT_EQ(result.grasps.size(), 8u);
   for (const PlannedGrasp& g : result.grasps) {
     const stability::Vector6d lambda = g.analysis.frictionless.modes.scaled_eigenvalues;
@@ -161,7 +165,7 @@ TEST(GraspPlannerTest, ThreeFingersOnAConvexEllipsoidNeedFriction) {
   // Three convex fingertips on a convex object: the frictionless grasp is unstable (the
   // contacts' normals are coplanar, and nothing resists tilting out of that plane) but
   // rolling with friction can hold it.
-  const GraspPlanResult result = PlanAndCheck(Ellipsoid(), HandModel{}, 20);
+  const GraspPlanResult result = PlanAndCheck(Ellipsoid(), HandModel{}, 20, GraspPlanStatus::kNoStableGrasp);
   ASSERT_FALSE(result.grasps.empty());
   int with_friction = 0;
   for (const PlannedGrasp& g : result.grasps) {
@@ -231,7 +235,7 @@ TEST(GraspPlannerTest, FindsFrictionlessStableGraspsInsideTheYcbBowl) {
 TEST(GraspPlannerTest, TwoFingerGraspsAreRankedWithoutTheSpin) {
   HandModel hand;
   hand.fingers = 2;
-  const GraspPlanResult result = PlanAndCheck(Ellipsoid(), hand, 5);
+  const GraspPlanResult result = PlanAndCheck(Ellipsoid(), hand, 5, GraspPlanStatus::kNoStableGrasp);
   ASSERT_FALSE(result.grasps.empty());
   for (const PlannedGrasp& g : result.grasps) {
     EXPECT_EQ(g.family, CandidateFamily::kAntipodal);
@@ -328,7 +332,7 @@ TEST(GraspPlannerTest, TimeLimitEndsTheRunWithItsStage) {
   GraspPlanRequest request;
   request.time_limit = 1e-9;
   const GraspPlanResult result = PlanGrasps(box, HandModel{}, request);
-  EXPECT_EQ(result.status, GraspPlanStatus::kNoGrasp);
+  EXPECT_EQ(result.status, GraspPlanStatus::kTimeLimit);
   EXPECT_TRUE(result.stats.time_limit_reached);
   EXPECT_THAT(result.message, HasSubstr("time limit (1e-09 s) reached while preparing the mesh"));
   // A deadline already past (a caller's limit spent before planning) ends it the same way.
@@ -336,6 +340,7 @@ TEST(GraspPlannerTest, TimeLimitEndsTheRunWithItsStage) {
   request.time_limit = 5;
   request.deadline = std::chrono::steady_clock::now();
   const GraspPlanResult late = PlanGrasps(box, HandModel{}, request);
+  EXPECT_EQ(late.status, GraspPlanStatus::kTimeLimit);
   EXPECT_TRUE(late.stats.time_limit_reached);
   EXPECT_THAT(late.message, HasSubstr("time limit (5 s) reached"));
 }

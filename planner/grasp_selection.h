@@ -1,0 +1,63 @@
+#pragma once
+/// @file
+/// The analyse stage: the ranked candidates placed exactly on the mesh, re-checked as
+/// placed, reduced to distinct grasps, and analysed fully; and the recommended order over
+/// both lists. Internal to the planner.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "planner/candidate_ranking.h"
+#include "planner/grasp_planner.h"
+#include "planner/object_model.h"
+#include "planner/placement.h"
+#include "stability/grasp_analysis.h"
+
+namespace grasp::planner::internal {
+
+/// How far apart two grasps' contacts are, as a set: the smallest, over the one-to-one
+/// matchings of a's contacts to b's, of the largest distance of a matched pair (m). +∞ when
+/// the sizes differ. Two grasps closer than a separation s have every contact within s of
+/// a contact of the other (under the best matching).
+double ContactSeparation(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b);
+
+/// Candidates are placed exactly in pools of this many, in rank order; each pool's grasps
+/// are reported best first by their placed value. The pools do not depend on top_k, so the
+/// list for a smaller top_k is a prefix of the list for a larger one: the first grasp is
+/// the same for every top_k. A later pool is reached only when the earlier ones give fewer
+/// than top_k distinct grasps.
+inline constexpr int kSelectionPool = 64;
+
+struct SelectionSettings {
+  StiffnessModel model{StiffnessModel::kFrictionless};
+  int top_k{10};
+  double min_separation{0};         ///< m, ≥ 0 (see ContactSeparation()).
+  double penetration_tolerance{0};  ///< m, see GraspPlanRequest.
+  stability::GraspAnalysisOptions analysis;
+};
+
+struct Selection {
+  std::vector<PlannedGrasp> grasps;  ///< distinct, best first within each pool.
+  RejectionCounts rejected{};        ///< of the candidates examined.
+};
+
+/// Places the ranked candidates (`ranked`, from EvaluateProposals() with ranking) on the
+/// mesh in rank order (frictionless: Polish(); frictional: PlaceInCones() on the sites),
+/// re-checks them as placed (FinalClearance()), keeps the first top_k that are at least
+/// min_separation from every better one, and analyses those fully (AnalyzeGrasp() about
+/// ctx.p_ref, and the Ferrari–Canny ε with a friction coefficient). OpenMP-parallel; the
+/// result does not depend on the thread count.
+Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, const ObjectModel& object,
+                       const SelectionSettings& settings);
+
+/// The grasps stable by their list's criterion, in one order (GraspPlanResult::recommended):
+/// first the frictionless list's grasps that are stable with or without friction (H^s ≻ 0
+/// and Eq. 21; for two fingers apart from the spin about their line), best λ_min(H^s)
+/// first; then, when the hand has a friction coefficient, the grasps of either list stable
+/// with friction only (H^r ≻ 0), best λ_min(H^r) first, leaving out any within
+/// min_separation of one already in the order. Unstable grasps are not recommended.
+std::vector<GraspReference> RecommendedOrder(const std::vector<PlannedGrasp>& grasps,
+                                             const std::vector<PlannedGrasp>& frictional_grasps, bool friction,
+                                             double min_separation);
+
+}  // namespace grasp::planner::internal

@@ -1,0 +1,97 @@
+#include "planner/object_model.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <chrono>
+#include <exception>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "geometry/mesh_loader.h"
+#include "geometry/mesh_subdivision.h"
+
+namespace grasp::planner {
+namespace {
+
+double SmallestPrincipalExtent(const geometry::TriangleMesh& mesh) {
+  if (mesh.num_vertices() == 0) return 0;
+  const Eigen::Vector3d mean = mesh.V.colwise().mean().transpose();
+  const Eigen::MatrixX3d centred = mesh.V.rowwise() - mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(centred.transpose() * centred);
+  if (axes.info() != Eigen::Success) return 0;
+  const Eigen::MatrixX3d along = centred * axes.eigenvectors();
+  return (along.colwise().maxCoeff() - along.colwise().minCoeff()).minCoeff();
+}
+
+}  // namespace
+
+struct ObjectModel::Tools {
+  geometry::TriangleMesh mesh;
+  geometry::MeshReport report;
+  double smallest_extent{0};
+  double seconds{0};
+  std::optional<geometry::SurfaceQuery> query;
+  std::optional<geometry::CurvatureEstimator> curvature;
+  std::optional<geometry::ClearanceChecker> clearance;
+};
+
+ObjectModel::ObjectModel(const geometry::TriangleMesh& input, const ObjectOptions& options)
+    : tools_(std::make_unique<Tools>()) {
+  if (!(options.max_mean_edge > 0)) {
+    std::ostringstream msg;
+    msg << "object options.max_mean_edge = " << options.max_mean_edge << ": must be > 0 m";
+    throw std::invalid_argument(msg.str());
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  Tools& t = *tools_;
+  t.mesh = geometry::MeanEdgeLength(input) > options.max_mean_edge
+               ? geometry::RefineCoarseMesh(input, 0.25 * options.max_mean_edge)
+               : input;
+  t.report = geometry::OrientAndValidate(&t.mesh);
+  t.smallest_extent = SmallestPrincipalExtent(t.mesh);
+  if (t.mesh.num_faces() > 0 && t.report.surface_area > 0) {
+    // The FCL BVH is built on one thread while the surface tools are built on another: the
+    // two are independent and of similar cost. An exception must not leave an OpenMP
+    // region: each section keeps its own and the first is rethrown after the region.
+    std::exception_ptr failure[2];
+#pragma omp parallel sections
+    {
+#pragma omp section
+      try {
+        t.clearance.emplace(t.mesh);
+      } catch (...) {
+        failure[0] = std::current_exception();
+      }
+#pragma omp section
+      try {
+        t.query.emplace(t.mesh);
+        t.curvature.emplace(t.mesh);
+      } catch (...) {
+        failure[1] = std::current_exception();
+      }
+    }
+    for (const std::exception_ptr& e : failure)
+      if (e) std::rethrow_exception(e);
+  }
+  t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+ObjectModel::ObjectModel(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const ObjectOptions& options)
+    : ObjectModel(geometry::MakeMesh(V, F).mesh, options) {}
+
+ObjectModel::~ObjectModel() = default;
+ObjectModel::ObjectModel(ObjectModel&&) noexcept = default;
+ObjectModel& ObjectModel::operator=(ObjectModel&&) noexcept = default;
+
+bool ObjectModel::plannable() const { return tools_->clearance.has_value(); }
+const geometry::TriangleMesh& ObjectModel::mesh() const { return tools_->mesh; }
+const geometry::MeshReport& ObjectModel::report() const { return tools_->report; }
+const Eigen::Vector3d& ObjectModel::reference_point() const { return tools_->report.centroid; }
+double ObjectModel::smallest_principal_extent() const { return tools_->smallest_extent; }
+double ObjectModel::prepare_seconds() const { return tools_->seconds; }
+const geometry::SurfaceQuery& ObjectModel::query() const { return *tools_->query; }
+const geometry::CurvatureEstimator& ObjectModel::curvature() const { return *tools_->curvature; }
+const geometry::ClearanceChecker& ObjectModel::clearance() const { return *tools_->clearance; }
+
+}  // namespace grasp::planner

@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// The object a plan is made on, prepared once: the oriented, validated mesh, its surface
+/// query and curvature tools, its FCL collision model and its reference point. Preparing is
+/// the costly part of a first plan (the FCL BVH build); a pipeline that plans several hands,
+/// or re-plans after a table change, prepares the object once and passes it to each
+/// PlanGrasps() call.
+
+#include <Eigen/Core>
+#include <memory>
+
+#include "geometry/clearance.h"
+#include "geometry/curvature.h"
+#include "geometry/mesh_validation.h"
+#include "geometry/surface_query.h"
+#include "geometry/triangle_mesh.h"
+
+namespace grasp::planner {
+
+struct ObjectOptions {
+  /// A mesh whose mean edge is longer than this (m, > 0) is split flat first, until its
+  /// edges are a quarter of it (a CAD box of 12 triangles), so that the curvature fits and
+  /// the contact sites have vertices near them and the fits stay within one face. A plan
+  /// from a mesh passes the hand's tip radius; 0.01 m suits fingertips of 10 mm and more.
+  double max_mean_edge{0.01};
+};
+
+/// An object prepared for planning. Immutable once built; every query is const and
+/// thread-safe, so one object may serve concurrent PlanGrasps() calls. Movable, not
+/// copyable (the tools refer to the mesh, which stays where it is).
+class ObjectModel {
+ public:
+  /// Copies `mesh` (m, in O), refines it if coarse, orients and validates it, and builds the
+  /// tools (the FCL BVH on one thread while the surface tools are built on another).
+  /// A mesh without faces of positive area is kept as such: plannable() is false and a
+  /// plan on it returns kInvalidMesh.
+  /// @throws std::invalid_argument if options.max_mean_edge is not > 0.
+  explicit ObjectModel(const geometry::TriangleMesh& mesh, const ObjectOptions& options = {});
+  /// As above, from vertex (#V×3, m) and face (#F×3, zero-based) arrays.
+  /// @throws std::invalid_argument as geometry::MakeMesh() for bad arrays.
+  ObjectModel(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const ObjectOptions& options = {});
+  ~ObjectModel();
+  ObjectModel(ObjectModel&&) noexcept;
+  ObjectModel& operator=(ObjectModel&&) noexcept;
+  ObjectModel(const ObjectModel&) = delete;
+  ObjectModel& operator=(const ObjectModel&) = delete;
+
+  /// The mesh has faces with area, and the tools were built.
+  bool plannable() const;
+  /// The mesh as planned on: oriented outward, split if it was coarse.
+  const geometry::TriangleMesh& mesh() const;
+  /// Of mesh(): counts, defects, orientation and mass properties.
+  const geometry::MeshReport& report() const;
+  /// The reference point of every grasp's stiffness (m, in O): the centroid of the volume
+  /// for a closed mesh, of the surface otherwise (report().centroid_is_volumetric says which).
+  const Eigen::Vector3d& reference_point() const;
+  /// The smallest extent of the vertices along the principal axes of their scatter (m): an
+  /// object this wide along every axis is too wide for a hand whose span is smaller.
+  double smallest_principal_extent() const;
+  /// Seconds the constructor took.
+  double prepare_seconds() const;
+
+  /// @pre plannable().
+  const geometry::SurfaceQuery& query() const;
+  const geometry::CurvatureEstimator& curvature() const;
+  const geometry::ClearanceChecker& clearance() const;
+
+ private:
+  struct Tools;
+  std::unique_ptr<Tools> tools_;
+};
+
+}  // namespace grasp::planner

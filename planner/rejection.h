@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// Why a proposed contact set is not reported, and the planner's stages: one enum each,
+/// with the names the outputs use (the plan JSON's stats, grasp-bench's columns).
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace grasp::planner {
+
+/// Why a proposed contact set did not become a reported grasp.
+enum class CandidateRejection {
+  // In the rank stage, for every proposal:
+  kNoEquilibrium,          ///< no force balance within the normal tilt (or the friction cones' loose tilt).
+  kOutsideFrictionCones,   ///< balanced forces outside the friction cones (frictional list).
+  kSpan,                   ///< two fingertip centres farther apart than the hand's span.
+  kSpacing,                ///< two fingertip centres closer than the hand's spacing.
+  kFingersCollide,         ///< a tip or link of one finger hits another finger.
+  // In the analyse stage, re-checking the best as placed on the mesh:
+  kFinalNoEquilibriumOnMesh,  ///< placed on the mesh, the forces no longer balance within the tilt.
+  kFinalNearCrease,           ///< a placed contact lies near a crease (or its curvature fit failed).
+  kFinalTighterConcavity,     ///< a placed contact lies in a concavity tighter than the tip.
+  kFinalTipPenetrates,        ///< a placed fingertip cuts into the object.
+  kFinalLinkHits,             ///< a placed finger link hits the object.
+  kFinalBelowTable,           ///< a placed tip or link reaches into the table.
+  kFinalOutsideFrictionCones, ///< placed, the forces leave the friction cones.
+  kFinalInvalidForModel,      ///< the placed contacts are not valid input for the stiffness model.
+  kNearDuplicate,  ///< every contact within min_separation of a better reported grasp's (best matching).
+};
+inline constexpr int kCandidateRejectionCount = 14;
+
+/// "no_equilibrium_within_tilt", "outside_friction_cones", "hand_span_exceeded",
+/// "fingertips_too_close", "fingers_collide", "final_no_equilibrium_on_mesh",
+/// "final_contact_near_crease", "final_concavity_tighter_than_fingertip",
+/// "final_fingertip_penetrates", "final_link_hits_object", "final_below_table",
+/// "final_outside_friction_cones", "final_contacts_invalid_for_the_model", "near_duplicate".
+const char* ToString(CandidateRejection reason);
+
+/// Counts indexed by CandidateRejection.
+using RejectionCounts = std::array<long, kCandidateRejectionCount>;
+
+/// The non-zero counts as (ToString(reason), count), in the enum's order.
+std::vector<std::pair<std::string, long>> NamedCounts(const RejectionCounts& counts);
+
+/// The planner's stages, in the order they run.
+enum class PlanStage {
+  kPrepare,            ///< orient, validate, BVH and surface tools (only when the plan builds the object).
+  kSites,              ///< sample contact sites and decide per site whether a finger fits.
+  kGenerate,           ///< propose contact sets.
+  kRank,               ///< balance, fit and rank the frictionless candidates in parallel.
+  kAnalyse,            ///< place the best on the mesh, pick distinct ones, analyse them fully.
+  kRankFrictional,     ///< as kRank for the frictional candidates (with a friction coefficient).
+  kAnalyseFrictional,  ///< as kAnalyse for them.
+};
+/// "prepare", "sites", "generate", "rank", "analyse", "rank_frictional", "analyse_frictional".
+const char* ToString(PlanStage stage);
+
+}  // namespace grasp::planner
