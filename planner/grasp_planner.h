@@ -103,6 +103,10 @@ struct PlannedGrasp {
   std::vector<Eigen::Vector3d> approach;
   std::vector<double> tilt_deg;  ///< see `contacts` (deg).
   CandidateFamily family{CandidateFamily::kConcurrent};
+  /// The selection pool the grasp came from (0-based; internal::kSelectionPool ranked
+  /// candidates each, in rank order): a list is best first within each pool, and a later
+  /// pool is reached only when the earlier ones gave fewer than top_k distinct grasps.
+  int selection_pool{0};
   /// The sort key (N/m): λ_min(H^s_L) on the ranked modes for frictionless grasps,
   /// λ_min(H^r_L) for frictional ones.
   double ranking_value{0};

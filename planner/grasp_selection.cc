@@ -120,6 +120,7 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
       for (const Eigen::Vector3d& axis : placement.link_axes) g.approach.push_back(-axis);
       for (double tilt : placement.tilt) g.tilt_deg.push_back(tilt * 180.0 / M_PI);
       g.family = set.family;
+      g.selection_pool = static_cast<int>(begin / kSelectionPool);
       g.ranking_value = pool[i].rank.value;
     }
   }

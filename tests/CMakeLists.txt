@@ -60,6 +60,10 @@ function(grasp_add_planner_test name)
 endfunction()
 
 grasp_add_planner_test(grasp_planner_test planner/grasp_planner_test.cc)
+foreach(stage hand_model force_balance surface_refinement contact_sets contact_sites placement grasp_selection
+              object_model)
+  grasp_add_planner_test(${stage}_test planner/${stage}_test.cc)
+endforeach()
 add_test(NAME grasp_plan_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_plan_cli_test.sh
                  $<TARGET_FILE:grasp-plan> $<TARGET_FILE:grasp-stability> ${PROJECT_SOURCE_DIR}

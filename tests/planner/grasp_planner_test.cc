@@ -7,11 +7,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numeric>
 #include <string>
 
 #include "geometry/mesh_loader.h"
 #include "geometry/mesh_validation.h"
 #include "geometry/surface_query.h"
+#include "planner/grasp_selection.h"
 #include "stability/grasp_quality.h"
 #include "tests/geometry/analytic_meshes.h"
 
@@ -54,7 +57,11 @@ void CheckGraspsIndependently(const TriangleMesh& input, const HandModel& hand, 
     SCOPED_TRACE("grasp " + std::to_string(g));
     const PlannedGrasp& grasp = grasps[g];
     ASSERT_EQ(static_cast<int>(grasp.contacts.size()), hand.fingers);
-    // Sorted, best first.
+    // Sorted, best first within each selection pool (internal::kSelectionPool).
+    if (g > 0 && grasp.selection_pool != grasps[g - 1].selection_pool) {
+      EXPECT_GT(grasp.selection_pool, grasps[g - 1].selection_pool);
+      previous = std::numeric_limits<double>::infinity();
+    }
     EXPECT_LE(grasp.ranking_value, previous);
     previous = grasp.ranking_value;
     Vector3d force = Vector3d::Zero(), moment = Vector3d::Zero();
@@ -75,6 +82,11 @@ void CheckGraspsIndependently(const TriangleMesh& input, const HandModel& hand, 
       } else {
         EXPECT_LT(c.f_C.cross(c.nhat_C).norm(), 1e-12 * c.f_C.norm());
       }
+      // Every finger presses with at least its share of the grip force, as a normal force.
+      EXPECT_GE(fn, request.min_force_share * hand.grip_force * (1 - 1e-12));
+      // The approach points into the object (MoveIt's convention).
+      EXPECT_NEAR(grasp.approach[i].norm(), 1.0, 1e-12);
+      EXPECT_LT(grasp.approach[i].dot(c.nhat_C), -1 + 1e-12);
       normal_sum += fn;
       force += c.f_C;
       moment += (c.p_OC - result.reference_point).cross(c.f_C);
@@ -93,6 +105,19 @@ void CheckGraspsIndependently(const TriangleMesh& input, const HandModel& hand, 
         EXPECT_GE(d, hand.min_tip_spacing());
         EXPECT_LE(d, hand.max_span);
       }
+    }
+    // Distinct: for every other grasp some contact is at least min_separation from its
+    // match, under every matching (brute force over the permutations).
+    const double separation = request.min_separation ? *request.min_separation : hand.tip_radius;
+    for (std::size_t h = 0; h < g; ++h) {
+      std::vector<int> match(grasp.contacts.size());
+      std::iota(match.begin(), match.end(), 0);
+      do {
+        double worst = 0;
+        for (std::size_t i = 0; i < match.size(); ++i)
+          worst = std::max(worst, (grasp.contacts[i].p_OC - grasps[h].contacts[match[i]].p_OC).norm());
+        EXPECT_GE(worst, separation) << "grasp " << g << " duplicates grasp " << h;
+      } while (std::next_permutation(match.begin(), match.end()));
     }
     // Static equilibrium (A2) at the grip force.
     EXPECT_NEAR(normal_sum / hand.fingers, hand.grip_force, 1e-9 * hand.grip_force);
@@ -113,6 +138,30 @@ void CheckPlanIndependently(const TriangleMesh& input, const HandModel& hand, co
     for (const auto& [reason, count] : *list)
       EXPECT_NE(std::find(reasons.begin(), reasons.end(), reason), reasons.end()) << reason;
   if (hand.friction) CheckGraspsIndependently(input, hand, request, result, result.frictional_grasps, max_normal_angle_deg, true);
+  // The recommended order holds stable grasps only: frictionless-stable ones first, by H^s,
+  // then (with friction) those stable with friction, by H^r; success exactly when it is
+  // not empty.
+  EXPECT_EQ(result.is_success(), !result.recommended.empty());
+  bool frictionless_tier = true;
+  double previous = std::numeric_limits<double>::infinity();
+  for (const GraspReference& r : result.recommended) {
+    const stability::GraspAnalysis& a = result.at(r).analysis;
+    const stability::Verdict v = a.verdict_excluding_spin ? *a.verdict_excluding_spin : a.verdict;
+    ASSERT_NE(v, stability::Verdict::kUnstable);
+    if (v == stability::Verdict::kStableWithFriction && frictionless_tier) {
+      frictionless_tier = false;
+      previous = std::numeric_limits<double>::infinity();
+    }
+    EXPECT_EQ(v == stability::Verdict::kStableWithOrWithoutFriction, frictionless_tier);
+    const double value = frictionless_tier ? a.frictionless.ranking_value : a.frictional.ranking_value;
+    if (frictionless_tier) {
+      // The frictionless tier keeps the list's order (best first within each pool).
+      EXPECT_TRUE(r.list == GraspList::kFrictionless);
+    } else {
+      EXPECT_LE(value, previous);  // the frictional tier is sorted by H^r
+      previous = value;
+    }
+  }
 }
 
 TriangleMesh Scaled(TriangleMesh mesh, const Vector3d& axes) {
@@ -379,6 +428,149 @@ TEST(GraspPlannerTest, FindsFiftyGraspsOnYcbMeshesForThreeAndFourFingers) {
       EXPECT_EQ(distinct.size(), result.grasps.size());
     }
   }
+}
+
+geometry::LoadedMesh LoadYcb(const char* name) {
+  return geometry::LoadMesh(std::string(GRASP_SHARED_MESHES) + "/" + name);
+}
+
+/// The contact points of a list, for exact comparisons.
+std::vector<std::vector<Vector3d>> Points(const std::vector<PlannedGrasp>& grasps) {
+  std::vector<std::vector<Vector3d>> out;
+  for (const PlannedGrasp& g : grasps) {
+    out.emplace_back();
+    for (const stability::Contact& c : g.contacts) out.back().push_back(c.p_OC);
+  }
+  return out;
+}
+
+TEST(GraspPlannerTest, TheFirstGraspsDoNotDependOnTopK) {
+  // Issue 11: only the top k were placed exactly and re-sorted, so k changed the winner
+  // (mustard, 3 fingers: 67.6 N/m first with k = 10, 63.1 with k = 1; cracker box with
+  // friction 0.5: an unstable grasp, -17.5 N/m, was the only one for k = 1).
+  struct Case {
+    const char* mesh;
+    std::optional<double> friction;
+  };
+  for (const Case& c : {Case{"ycb_006_mustard_bottle.obj", std::nullopt}, Case{"ycb_003_cracker_box.obj", 0.5}}) {
+    SCOPED_TRACE(c.mesh);
+    const ObjectModel object(LoadYcb(c.mesh).mesh);
+    HandModel hand;
+    hand.friction = c.friction;
+    GraspPlanRequest request;
+    request.top_k = 10;
+    const GraspPlanResult ten = PlanGrasps(object, hand, request);
+    ASSERT_EQ(ten.grasps.size(), 10u);
+    for (int k : {1, 3}) {
+      request.top_k = k;
+      const GraspPlanResult few = PlanGrasps(object, hand, request);
+      ASSERT_EQ(few.grasps.size(), static_cast<std::size_t>(k));
+      const auto all = Points(ten.grasps), prefix = Points(few.grasps);
+      EXPECT_TRUE(std::equal(prefix.begin(), prefix.end(), all.begin())) << "top " << k;
+      EXPECT_EQ(few.grasps.front().ranking_value, ten.grasps.front().ranking_value);
+    }
+    EXPECT_GT(ten.grasps.front().ranking_value, 0);  // a stable grasp first
+  }
+}
+
+TEST(GraspPlannerTest, ReportedGraspsAreDistinct) {
+  // Issue 11: 6 of the mustard bottle's top 10 had every contact within 3 mm of #1's.
+  const ObjectModel object(LoadYcb("ycb_006_mustard_bottle.obj").mesh);
+  const HandModel hand;
+  GraspPlanRequest request;
+  const GraspPlanResult distinct = PlanGrasps(object, hand, request);
+  CheckPlanIndependently(object.mesh(), hand, request, distinct, 10.0);  // checks the separation
+  EXPECT_GT(std::count_if(distinct.stats.candidates_rejected.begin(), distinct.stats.candidates_rejected.end(),
+                          [](const auto& r) { return r.first == "near_duplicate" && r.second > 0; }),
+            0);
+  // With the filter off, the near-duplicates come back: the filter is what separates them.
+  request.min_separation = 0.0;
+  const GraspPlanResult any = PlanGrasps(object, hand, request);
+  double closest = 1e9;
+  for (std::size_t i = 1; i < any.grasps.size(); ++i)
+    closest = std::min(closest, internal::ContactSeparation(Points(any.grasps)[0], Points(any.grasps)[i]));
+  EXPECT_LT(closest, 0.003);
+  // A larger separation is kept too.
+  request.min_separation = 0.03;
+  const GraspPlanResult far = PlanGrasps(object, hand, request);
+  CheckPlanIndependently(object.mesh(), hand, request, far, 10.0);
+}
+
+TEST(GraspPlannerTest, UnstableGraspsAreReportedButAreNotASuccess) {
+  // Issue 11: with 2 frictionless fingers every mustard grasp is unstable, yet the status
+  // was success (exit 0).
+  const ObjectModel object(LoadYcb("ycb_006_mustard_bottle.obj").mesh);
+  HandModel hand;
+  hand.fingers = 2;
+  const GraspPlanResult result = PlanGrasps(object, hand, GraspPlanRequest{});
+  EXPECT_EQ(result.status, GraspPlanStatus::kNoStableGrasp);
+  EXPECT_FALSE(result.grasps.empty());
+  EXPECT_TRUE(result.recommended.empty());
+  EXPECT_THAT(result.message, HasSubstr("no reported grasp is stable"));
+  EXPECT_THAT(result.message, HasSubstr("two fingers"));
+  // With friction the same hand has grasps stable with friction: they are recommended.
+  hand.friction = 0.5;
+  const GraspPlanResult with_friction = PlanGrasps(object, hand, GraspPlanRequest{});
+  EXPECT_EQ(with_friction.status, GraspPlanStatus::kSuccess) << with_friction.message;
+  ASSERT_FALSE(with_friction.recommended.empty());
+  CheckPlanIndependently(object.mesh(), hand, GraspPlanRequest{}, with_friction, 6.0);
+}
+
+TEST(GraspPlannerTest, APreparedObjectServesSeveralHandsAndTables) {
+  // One ObjectModel, several plans: each equals the plan that prepares the mesh itself.
+  const TriangleMesh mesh = LoadYcb("ycb_025_mug.obj").mesh;
+  const ObjectModel object(mesh);
+  HandModel three, four, on_table;
+  four.fingers = 4;
+  on_table.table = TablePlane{Vector3d::UnitZ(), 0.005};
+  for (const HandModel& hand : {three, four, on_table}) {
+    SCOPED_TRACE(hand.fingers);
+    const GraspPlanResult reused = PlanGrasps(object, hand, GraspPlanRequest{});
+    const GraspPlanResult fresh = PlanGrasps(mesh, hand, GraspPlanRequest{});
+    EXPECT_EQ(reused.status, fresh.status);
+    EXPECT_EQ(Points(reused.grasps), Points(fresh.grasps));
+    ASSERT_FALSE(reused.grasps.empty());
+    EXPECT_EQ(reused.grasps.front().ranking_value, fresh.grasps.front().ranking_value);
+    EXPECT_EQ(reused.stats.candidates_ranked, fresh.stats.candidates_ranked);
+    // Only the plan that built the object reports a prepare stage.
+    auto has_prepare = [](const GraspPlanResult& r) {
+      return std::any_of(r.stats.seconds.begin(), r.stats.seconds.end(),
+                         [](const auto& s) { return s.first == "prepare"; });
+    };
+    EXPECT_FALSE(has_prepare(reused));
+    EXPECT_TRUE(has_prepare(fresh));
+  }
+}
+
+TEST(GraspPlannerTest, ATableAboveOrThroughTheObjectIsNamed) {
+  // Issue 11: a table above the object said only "0 of 959 contact sites can hold a
+  // fingertip"; one cutting it dropped sites silently.
+  const TriangleMesh box = geometry::testing::MakeBox(Vector3d(0.03, 0.04, 0.05));
+  HandModel hand;
+  hand.table = TablePlane{Vector3d::UnitZ(), 0.5};
+  const GraspPlanResult above = PlanGrasps(box, hand, GraspPlanRequest{});
+  EXPECT_EQ(above.status, GraspPlanStatus::kNoGrasp);
+  EXPECT_THAT(above.message, HasSubstr("below the table (normal [0 0 1], offset 0.5 m)"));
+  ASSERT_EQ(above.warnings.size(), 1u);
+  EXPECT_THAT(above.warnings[0], HasSubstr("lies above the whole object"));
+  hand.table = TablePlane{Vector3d::UnitZ(), 0.0};
+  const GraspPlanResult cut = PlanGrasps(box, hand, GraspPlanRequest{});
+  ASSERT_EQ(cut.warnings.size(), 1u);
+  EXPECT_THAT(cut.warnings[0], HasSubstr("cuts the object"));
+  // A table under the object (touching it) is no warning; its normal may be any direction.
+  hand.table = TablePlane{Vector3d::UnitY(), -0.04};  // y up: the box's face y = -0.04 rests on it
+  const GraspPlanResult under = PlanGrasps(box, hand, GraspPlanRequest{});
+  EXPECT_TRUE(under.warnings.empty());
+  EXPECT_FALSE(under.grasps.empty());
+  for (const PlannedGrasp& g : under.grasps)
+    for (const Vector3d& c : g.fingertip_centers) EXPECT_GE(c.y(), -0.04 + hand.tip_radius - 1e-9);
+}
+
+TEST(GraspPlannerTest, AnOpenMeshSaysItsReferencePointIsTheSurfaceCentroid) {
+  const TriangleMesh tube = geometry::testing::MakeTube(0.03, 0.1, 48, 32);
+  const GraspPlanResult result = PlanGrasps(tube, HandModel{}, GraspPlanRequest{});
+  EXPECT_FALSE(result.mesh_report.centroid_is_volumetric);
+  EXPECT_THAT(result.warnings, ::testing::Contains(HasSubstr("reference point is the centroid of its surface")));
 }
 
 }  // namespace

@@ -1,0 +1,90 @@
+// Proposals and finger fits: the normal-line grid, the hand's span/spacing/collision
+// check, and the segment distance it rests on.
+#include "planner/contact_sets.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "planner/candidate_proposals.h"
+
+namespace grasp::planner {
+namespace {
+
+using Eigen::Vector3d;
+
+TEST(ContactSetsTest, SegmentDistanceOfKnownPairs) {
+  // Case: crossing segments.
+  EXPECT_NEAR(SegmentDistance({-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}), 0.0, 1e-15);
+  // Case: skew perpendicular segments 0.3 apart.
+  EXPECT_NEAR(SegmentDistance({-1, 0, 0}, {1, 0, 0}, {0, -1, 0.3}, {0, 1, 0.3}), 0.3, 1e-15);
+  // Case: parallel, overlapping.
+  EXPECT_NEAR(SegmentDistance({0, 0, 0}, {1, 0, 0}, {0.5, 0.2, 0}, {2, 0.2, 0}), 0.2, 1e-15);
+  // Case: collinear, apart end to end.
+  EXPECT_NEAR(SegmentDistance({0, 0, 0}, {1, 0, 0}, {1.5, 0, 0}, {2, 0, 0}), 0.5, 1e-15);
+  // Case: the closest points are an end and an interior point.
+  EXPECT_NEAR(SegmentDistance({0, 0, 0}, {1, 0, 0}, {2, -1, 0}, {2, 1, 0}), 1.0, 1e-15);
+}
+
+TEST(ContactSetsTest, CheckFingersSeesSpanSpacingAndCollisions) {
+  HandModel hand;  // r 10 mm, links 7 mm × 100 mm, spacing 22 mm, span 250 mm
+  const Vector3d up = Vector3d::UnitZ();
+  // Case: two fingers 60 mm apart, links parallel: they fit.
+  EXPECT_EQ(CheckFingers({{0, 0, 0}, {0.06, 0, 0}}, {up, up}, hand), FingerConflict::kFits);
+  // Case: too far apart.
+  EXPECT_EQ(CheckFingers({{0, 0, 0}, {0.3, 0, 0}}, {up, up}, hand), FingerConflict::kSpanExceeded);
+  // Case: tips closer than the spacing.
+  EXPECT_EQ(CheckFingers({{0, 0, 0}, {0.02, 0, 0}}, {up, up}, hand), FingerConflict::kTooClose);
+  // Case: links that lean into each other cross.
+  EXPECT_EQ(CheckFingers({{0, 0, 0}, {0.06, 0, 0}}, {Vector3d(1, 0, 1).normalized(), Vector3d(-1, 0, 1).normalized()},
+                         hand),
+            FingerConflict::kFingersCollide);
+}
+
+TEST(ContactSetsTest, NormalLinesOfASphereMeetAtItsCentre) {
+  // Sites on a sphere with radial normals: every normal line passes through the centre,
+  // so one voxel there holds them all.
+  std::vector<ContactSite> sites;
+  const std::vector<Vector3d> dirs{{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {1, 1, 1}};
+  for (const Vector3d& d : dirs) {
+    ContactSite s;
+    s.nhat_C = d.normalized();
+    s.p_OC = 0.04 * s.nhat_C;
+    s.d1_C = s.nhat_C.unitOrthogonal();
+    s.kappa1 = s.kappa2 = 25;
+    sites.push_back(s);
+  }
+  const NormalLineGrid grid(sites, 0.005);
+  const std::vector<std::vector<int>> cells = grid.Cells(static_cast<int>(sites.size()));
+  ASSERT_FALSE(cells.empty());
+  for (const auto& cell : cells) EXPECT_EQ(cell.size(), sites.size());
+  // Three fingers: the proposals are concurrent triples that can balance (not the three
+  // on orthogonal axes + the diagonal, which cannot), each within span and spacing.
+  HandModel hand;
+  ProposalOptions options;
+  options.fingers = 2;
+  const std::vector<ContactSet> pairs = ProposeConcurrentSets(sites, grid, hand, options);
+  // The antipodal pairs: (0, 1) and (2, 3).
+  std::vector<std::array<int, 2>> found;
+  for (const ContactSet& s : pairs) found.push_back({s.site[0], s.site[1]});
+  std::sort(found.begin(), found.end());
+  EXPECT_EQ(found, (std::vector<std::array<int, 2>>{{0, 1}, {2, 3}}));
+}
+
+TEST(ContactSetsTest, InterleaveTakesFromEachListAndKeepsTheFirstOfADuplicate) {
+  auto set = [](int a, int b) {
+    ContactSet s;
+    s.site = {a, b, -1, -1, -1};
+    s.size = 2;
+    return s;
+  };
+  const std::vector<ContactSet> mixed =
+      internal::Interleave({{set(0, 1), set(2, 3), set(4, 5)}, {set(2, 3), set(6, 7)}});
+  std::vector<int> firsts;
+  for (const ContactSet& s : mixed) firsts.push_back(s.site[0]);
+  EXPECT_EQ(firsts, (std::vector<int>{0, 2, 6, 4}));
+}
+
+}  // namespace
+}  // namespace grasp::planner
