@@ -210,6 +210,7 @@ GraspInput ParseGraspJson(const std::string& text, const std::string& source) {
   GraspInput g;
   if (root.contains("reference_point")) {
     g.reference_point = ReadVector<3>(root["reference_point"], source, "reference_point");
+    g.reference_point_given = true;
   }
   if (root.contains("characteristic_length")) {
     const double L = ReadNumber(root["characteristic_length"], source, "characteristic_length");

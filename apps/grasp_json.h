@@ -16,7 +16,8 @@ namespace grasp::io {
 /// A grasp as read from a grasp file.
 struct GraspInput {
   std::vector<stability::Contact> contacts;
-  Eigen::Vector3d reference_point{Eigen::Vector3d::Zero()};  ///< m, in O.
+  Eigen::Vector3d reference_point{Eigen::Vector3d::Zero()};  ///< m, in O; the origin when not given.
+  bool reference_point_given{false};  ///< the file has `reference_point`.
   std::optional<double> characteristic_length;                ///< m.
 };
 

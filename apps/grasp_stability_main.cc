@@ -33,7 +33,14 @@ int main(int argc, char** argv) {
     options.characteristic_length = grasp.characteristic_length;
     if (length > 0.0) options.characteristic_length = length;
     options.analyze_grip_force = !no_grip;
-    const auto analysis = grasp::stability::AnalyzeGrasp(grasp.contacts, grasp.reference_point, options);
+    auto analysis = grasp::stability::AnalyzeGrasp(grasp.contacts, grasp.reference_point, options);
+    // The eigenvalues depend on the point the stiffness is taken about: an answer must not
+    // change silently because the point was left out.
+    if (!grasp.reference_point_given)
+      analysis.warnings.insert(analysis.warnings.begin(),
+                               path + " has no reference_point: the stiffness is taken about the origin [0, 0, 0], "
+                                      "and its eigenvalues (the ranking value) depend on that point; give the "
+                                      "object's centroid (a plan's reference_point)");
     if (as_json) {
       std::cout << grasp::io::AnalysisToJson(analysis).dump(2) << "\n";
     } else {

@@ -372,8 +372,23 @@ LoadedMesh MakeMesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const 
   std::ostringstream size;
   size.precision(3);
   if (diagonal > kLargeObjectSize) {
-    size << "the object is " << diagonal << " m across (bounding-box diagonal): if the file is "
-         << "in millimetres, load it with units mm";
+    // Suggest only the units that would make it a graspable size (2 cm to 1 m), taking
+    // the coordinates as they are now.
+    const double file_units = diagonal;
+    size << "the object is " << diagonal << " m across (bounding-box diagonal), large for a grasp: if its "
+         << "coordinates are not metres, give their unit or a scale (metres per file unit; --units or "
+         << "--scale in the tools, MeshLoadOptions::scale_to_m in the library)";
+    std::string fits;
+    for (LengthUnit unit : {LengthUnit::kCentimetre, LengthUnit::kMillimetre, LengthUnit::kInch}) {
+      const double across = file_units * MetresPer(unit);
+      if (across < 0.02 || across > 1.0) continue;
+      std::ostringstream one;
+      one.precision(3);
+      const char* name = unit == LengthUnit::kCentimetre ? "cm" : unit == LengthUnit::kMillimetre ? "mm" : "in";
+      one << (fits.empty() ? "" : ", ") << name << " (" << across * 1000 << " mm across)";
+      fits += one.str();
+    }
+    if (!fits.empty()) size << "; units that give a graspable size: " << fits;
     out.report.warnings.push_back(size.str());
   } else if (diagonal < kTinyObjectSize) {
     size << "the object is only " << diagonal * 1000 << " mm across (bounding-box diagonal): "

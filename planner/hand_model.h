@@ -64,9 +64,11 @@ struct HandModel {
   /// κ_f: tip_curvature, or 1 / tip_radius.
   double fingertip_curvature() const { return tip_curvature ? *tip_curvature : 1.0 / tip_radius; }
   /// The link radius in force (m).
-  double finger_link_radius() const { return link_radius ? *link_radius : kLinkRadiusInTipRadii * tip_radius; }
+  /// (The products are formed as r / 10 × 7 and r × 22 / 10, which round to 0.007 and 0.022
+  /// for the default 0.01, as the fields read in a hand file.)
+  double finger_link_radius() const { return link_radius ? *link_radius : tip_radius / 10 * (kLinkRadiusInTipRadii * 10); }
   /// The spacing in force (m).
-  double min_tip_spacing() const { return min_spacing ? *min_spacing : kMinSpacingInTipRadii * tip_radius; }
+  double min_tip_spacing() const { return min_spacing ? *min_spacing : tip_radius * (kMinSpacingInTipRadii * 10) / 10; }
   /// How far around a contact a crease rules it out (m): kCreaseReachInTipRadii × tip_radius.
   double crease_reach() const { return kCreaseReachInTipRadii * tip_radius; }
   /// The centre of the fingertip's collision sphere touching the object at p_OC (m, in O)

@@ -15,7 +15,7 @@ meshes=$2
   && grep -q "volume: undefined" "$tmp/out" && ok || fail "bunny warning"
 [ "$(run "$meshes/ycb_025_mug.obj" --units cm)" -eq 0 ] && grep -q "scale to metres 0.01" "$tmp/out" \
   && ok || fail "units cm"
-[ "$(run "$meshes/ycb_025_mug.obj" --scale 1000)" -eq 0 ] && grep -q "load it with units mm" "$tmp/err" \
+[ "$(run "$meshes/ycb_025_mug.obj" --scale 1000)" -eq 0 ] && grep -q "units that give a graspable size: " "$tmp/err" \
   && ok || fail "size warning"
 
 # --curvature-at: one row per point in order, with a header; the side of the can faces out

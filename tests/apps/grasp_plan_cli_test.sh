@@ -210,4 +210,75 @@ if [ "$(cat "$tmp/keep.json")" = '{"old": true}' ] && [ -z "$(ls -A "$tmp" | gre
 if [ "$(run --help)" -eq 0 ] && grep -q -- "--time-limit" "$tmp/out" && grep -q -- "--export-scene" "$tmp/out" \
    && grep -q "Exit codes" "$tmp/out"; then ok; else fail "help"; fi
 
+# Issue 11, ranking hygiene and what a newcomer tripped over.
+# Unstable is not success: 2 frictionless fingers on the mustard bottle get exit 3 and
+# status no_stable_grasp, with the (unstable) grasps written and the reason given.
+if [ "$(run "$mesh" --fingers 2 --top 3 -o "$tmp/two.json")" -eq 3 ] && grep -q "no reported grasp is stable" "$tmp/err" \
+   && jq -e '.status == "no_stable_grasp" and (.grasps | length) == 3 and (.recommended | length) == 0' \
+        "$tmp/two.json" >/dev/null; then
+  ok
+else
+  fail "two frictionless fingers: $(cat "$tmp/err")"
+fi
+# The recommended order names stable grasps; approach directions point into the object.
+if jq -e '(.recommended | length) > 0 and .recommended[0] == {"list": "grasps", "rank": 1}
+          and ([.grasps[] | . as $g | range(0; $g.contacts | length) as $i
+                | ($g.approach_directions[$i] as $a | $g.contacts[$i].normal as $n
+                   | ($a[0] * $n[0] + $a[1] * $n[1] + $a[2] * $n[2]) < -0.999999)] | all)
+          and .request.min_separation == 0.01' "$tmp/plan.json" >/dev/null; then
+  ok
+else
+  fail "recommended order and approach directions"
+fi
+# A tip radius in millimetres is named with its unit, not as a derived field.
+if [ "$(run "$mesh" --tip-radius 10)" -eq 2 ] && grep -q "hand.tip_radius = 10" "$tmp/err" \
+   && grep -q "metres" "$tmp/err" && ! grep -q "min_spacing" "$tmp/err"; then
+  ok
+else
+  fail "--tip-radius 10: $(cat "$tmp/err")"
+fi
+# The same tip given or left out is the same hand (min_spacing 2.2 r = 0.022 both ways).
+run "$mesh" --tip-radius 0.01 --top 1 --candidates 500 -o "$tmp/tip.json" >/dev/null
+if jq -e '.hand.min_spacing == 0.022 and .hand.link_radius == 0.007' "$tmp/tip.json" >/dev/null \
+   && jq -e '.hand.min_spacing == 0.022' "$tmp/plan.json" >/dev/null; then ok; else fail "tip radius rule"; fi
+# A hand file's small tip with a flag's link radius: the flags apply before the one check.
+printf '{"tip_radius": 0.005}\n' >"$tmp/small.json"
+if [ "$(run "$mesh" --hand "$tmp/small.json" --link-radius 0.003 --top 1 --candidates 500 -o "$tmp/small-plan.json")" -ne 2 ] \
+   && jq -e '.hand.tip_radius == 0.005 and .hand.link_radius == 0.003 and .hand.min_spacing == 0.011' \
+        "$tmp/small-plan.json" >/dev/null; then
+  ok
+else
+  fail "hand file + --link-radius: $(cat "$tmp/err")"
+fi
+# A table above the object is named; one through it is a warning; its normal can be given.
+if [ "$(run "$mesh" --table 0.5 --top 1)" -eq 3 ] && grep -q "below the table (normal \[0 0 1\], offset 0.5 m)" "$tmp/err" \
+   && grep -q "lies above the whole object" "$tmp/err"; then ok; else fail "table above: $(cat "$tmp/err")"; fi
+if [ "$(run "$mesh" --table 0.05 --top 1 --candidates 500)" -ne 2 ] && grep -q "cuts the object" "$tmp/err"; then
+  ok
+else
+  fail "table through: $(cat "$tmp/err")"
+fi
+if [ "$(run "$mesh" --table 0.2 --table-normal 0 0 -2 --top 1 --candidates 500 -o "$tmp/down.json")" -ne 2 ] \
+   && jq -e '.hand.table.normal == [0, 0, -1] and .hand.table.offset == 0.2' "$tmp/down.json" >/dev/null \
+   && [ "$(run "$mesh" --table-normal 0 1 0)" -eq 2 ]; then
+  ok
+else
+  fail "--table-normal: $(cat "$tmp/err")"
+fi
+# An object far too large names both ways to give units, and the units that fit.
+if [ "$(run "$src/../shared/meshes/ref_spot.obj" --top 1 --candidates 200)" -ne 2 ] \
+   && grep -q -- "--units or --scale" "$tmp/err" && grep -q "cm (25.9 mm across)" "$tmp/err" \
+   && ! grep -q "load it with units mm" "$tmp/err"; then
+  ok
+else
+  fail "large object: $(cat "$tmp/err")"
+fi
+# An open mesh's reference point is called what it is.
+if [ "$(run "$src/../shared/meshes/ref_stanford_bunny.obj" --top 1 --candidates 500)" -ne 2 ] \
+   && grep -q "reference point (surface centroid" "$tmp/out" && ! grep -q "volume centroid" "$tmp/out"; then
+  ok
+else
+  fail "open mesh label: $(head -3 "$tmp/out")"
+fi
+
 finish

@@ -92,4 +92,14 @@ check "unknown flag" 2 "--frobnicate" yes -- "$ex/seed_grasp_II.json" --frobnica
 check "bad length" 2 "characteristic-length" yes -- "$ex/seed_grasp_II.json" --characteristic-length -1
 check "no argument" 2 "GRASP is required" yes --
 
+# Without a reference_point the analysis says which point it used (issue 11: the same
+# grasp gave 14.4 instead of 74.1 N/m, silently).
+jq 'del(.reference_point)' "$ex/seed_grasp_II.json" >"$tmp/no_ref.json"
+if "$bin" --json "$tmp/no_ref.json" >"$tmp/out" 2>"$tmp/err" && grep -q "has no reference_point" "$tmp/err" \
+   && jq -e '.warnings[0] | test("no reference_point")' "$tmp/out" >/dev/null; then
+  passed=$((passed + 1))
+else
+  echo "FAIL no reference_point: $(cat "$tmp/err")"
+  failed=$((failed + 1))
+fi
 finish

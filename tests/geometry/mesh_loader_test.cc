@@ -71,7 +71,7 @@ TEST(MeshLoaderTest, ObjIsWeldedScaledAndValid) {
 TEST(MeshLoaderTest, SuspiciousSizesWarn) {
   TempDir dir;
   const std::string path = dir.Write("cube.obj", CubeObj(100.0));
-  EXPECT_THAT(LoadMesh(path).report.warnings, Contains(HasSubstr("in millimetres, load it with units mm")));
+  EXPECT_THAT(LoadMesh(path).report.warnings, Contains(HasSubstr("units that give a graspable size: mm (173 mm across)")));
   EXPECT_THAT(LoadMesh(path, {1e-6}).report.warnings, Contains(HasSubstr("check the units")));
 }
 
