@@ -52,14 +52,19 @@ if(GRASP_BUILD_BENCHMARKS)
 endif()
 
 # `cmake --install` exports the libraries as a package: find_package(grasp_planner) gives
-# grasp::planner, grasp::geometry and grasp::stability (tests/install builds a consumer).
+# grasp::planner, grasp::geometry, grasp::stability and grasp::io (tests/install builds a
+# consumer). The headers go under one prefix, include/grasp_planner/ (as Eigen's go under
+# include/eigen3/): a consumer writes #include <grasp_planner/planner/grasp_planner.h>.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS grasp_stability grasp_geometry grasp_planner EXPORT grasp_plannerTargets
+install(TARGETS grasp_stability grasp_geometry grasp_planner grasp_io EXPORT grasp_plannerTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+set(GRASP_INCLUDE_DIR ${CMAKE_INSTALL_INCLUDEDIR}/grasp_planner)
 foreach(module stability geometry planner)
-  install(DIRECTORY ${module}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${module} FILES_MATCHING PATTERN "*.h")
+  install(DIRECTORY ${module}/ DESTINATION ${GRASP_INCLUDE_DIR}/${module} FILES_MATCHING PATTERN "*.h")
 endforeach()
+install(FILES apps/grasp_json.h apps/plan_json.h apps/mesh_report_io.h apps/file_io.h
+        DESTINATION ${GRASP_INCLUDE_DIR}/apps)
 install(TARGETS grasp-plan grasp-bench grasp-stability grasp-inspect RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set(GRASP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/grasp_planner)
 install(EXPORT grasp_plannerTargets NAMESPACE grasp:: DESTINATION ${GRASP_CMAKE_DIR})

@@ -1,18 +1,25 @@
 # Command-line tools: flags, file I/O and exit codes only; the algorithms live in the modules.
-add_library(grasp_io grasp_json.cc mesh_report_io.cc plan_json.cc plan_options.cc file_io.cc
-  bench_table.cc bench_dataset.cc bench_runner.cc)
+# grasp::io, installed with the modules: the file formats a C++ pipeline shares with the
+# tools (grasp files, hand files, the plan JSON, the mesh report, atomic writes).
+add_library(grasp_io grasp_json.cc mesh_report_io.cc plan_json.cc file_io.cc)
 add_library(grasp::io ALIAS grasp_io)
-target_include_directories(grasp_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(grasp_io PUBLIC grasp::planner grasp::stability grasp::geometry nlohmann_json::nlohmann_json CLI11::CLI11)
+target_include_directories(grasp_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                           $<INSTALL_INTERFACE:include/grasp_planner> $<INSTALL_INTERFACE:include>)
+set_target_properties(grasp_io PROPERTIES EXPORT_NAME io)
+target_link_libraries(grasp_io PUBLIC grasp::planner grasp::stability grasp::geometry nlohmann_json::nlohmann_json)
+# The tools' own plumbing (shared flags, grasp-bench's table and runner): not installed.
+add_library(grasp_tools STATIC plan_options.cc bench_table.cc bench_dataset.cc bench_runner.cc)
+add_library(grasp::tools ALIAS grasp_tools)
+target_link_libraries(grasp_tools PUBLIC grasp::io CLI11::CLI11)
 
 add_executable(grasp-stability grasp_stability_main.cc)
-target_link_libraries(grasp-stability PRIVATE grasp::io CLI11::CLI11)
+target_link_libraries(grasp-stability PRIVATE grasp::tools)
 
 add_executable(grasp-inspect grasp_inspect_main.cc)
-target_link_libraries(grasp-inspect PRIVATE grasp::io CLI11::CLI11)
+target_link_libraries(grasp-inspect PRIVATE grasp::tools)
 
 add_executable(grasp-plan grasp_plan_main.cc)
-target_link_libraries(grasp-plan PRIVATE grasp::io CLI11::CLI11)
+target_link_libraries(grasp-plan PRIVATE grasp::tools)
 
 add_executable(grasp-bench grasp_bench_main.cc)
-target_link_libraries(grasp-bench PRIVATE grasp::io CLI11::CLI11)
+target_link_libraries(grasp-bench PRIVATE grasp::tools)

@@ -14,6 +14,6 @@ add_library(grasp_planner
   grasp_selection.cc
   grasp_planner.cc)
 add_library(grasp::planner ALIAS grasp_planner)
-target_include_directories(grasp_planner PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
+target_include_directories(grasp_planner PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/grasp_planner> $<INSTALL_INTERFACE:include>)
 set_target_properties(grasp_planner PROPERTIES EXPORT_NAME planner)
 target_link_libraries(grasp_planner PUBLIC grasp::stability grasp::geometry PRIVATE OpenMP::OpenMP_CXX)

@@ -8,6 +8,6 @@ add_library(grasp_stability
   grasp_analysis.cc
   grasp_quality.cc)
 add_library(grasp::stability ALIAS grasp_stability)
-target_include_directories(grasp_stability PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
+target_include_directories(grasp_stability PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/grasp_planner> $<INSTALL_INTERFACE:include>)
 set_target_properties(grasp_stability PROPERTIES EXPORT_NAME stability)
 target_link_libraries(grasp_stability PUBLIC Eigen3::Eigen)
