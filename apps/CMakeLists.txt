@@ -8,18 +8,20 @@ target_include_directories(grasp_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DI
 set_target_properties(grasp_io PROPERTIES EXPORT_NAME io)
 target_link_libraries(grasp_io PUBLIC grasp::planner grasp::stability grasp::geometry nlohmann_json::nlohmann_json)
 # The tools' own plumbing (shared flags, grasp-bench's table and runner): not installed.
-add_library(grasp_tools STATIC plan_options.cc bench_table.cc bench_dataset.cc bench_runner.cc)
+add_library(grasp_tools STATIC plan_options.cc bench_table.cc bench_dataset.cc bench_runner.cc isolated_import.cc)
 add_library(grasp::tools ALIAS grasp_tools)
 target_link_libraries(grasp_tools PUBLIC grasp::io CLI11::CLI11)
+# assimp's assert handler, replaced in each executable that links this (assimp_assert.cc).
+add_library(grasp_assimp_assert OBJECT assimp_assert.cc)
 
 add_executable(grasp-stability grasp_stability_main.cc)
-target_link_libraries(grasp-stability PRIVATE grasp::tools)
+target_link_libraries(grasp-stability PRIVATE grasp::tools grasp_assimp_assert)
 
 add_executable(grasp-inspect grasp_inspect_main.cc)
-target_link_libraries(grasp-inspect PRIVATE grasp::tools)
+target_link_libraries(grasp-inspect PRIVATE grasp::tools grasp_assimp_assert)
 
 add_executable(grasp-plan grasp_plan_main.cc)
-target_link_libraries(grasp-plan PRIVATE grasp::tools)
+target_link_libraries(grasp-plan PRIVATE grasp::tools grasp_assimp_assert)
 
 add_executable(grasp-bench grasp_bench_main.cc)
-target_link_libraries(grasp-bench PRIVATE grasp::tools)
+target_link_libraries(grasp-bench PRIVATE grasp::tools grasp_assimp_assert)

@@ -121,9 +121,7 @@ BenchRow RunMesh(long index, const DatasetEntry& entry, const BenchSettings& set
     try {
       // This process is the mesh's own (RunMeshesInChildren()): a crash in the importer is
       // already a row, so no second process for the import.
-      geometry::MeshLoadOptions load = settings.load;
-      load.isolate_import = false;
-      loaded = geometry::LoadMesh(entry.path, load);
+      loaded = geometry::LoadMesh(entry.path, settings.load);
     } catch (const std::invalid_argument& e) {
       row["status"] = "load_error";
       row["message"] = e.what();

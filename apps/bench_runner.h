@@ -30,7 +30,7 @@ struct BenchSettings {
   std::string dataset_id;   ///< DatasetId() of the whole dataset.
 };
 
-/// Loads and plans one mesh in this process (without isolate_import: it is meant to run in
+/// Loads and plans one mesh in this process (not in a second child for the import: it is meant to run in
 /// the mesh's own process): its row, without peak memory. Failures are
 /// the row's status ("load_error" for a file LoadMesh() rejects, "out_of_memory",
 /// "error"), never exceptions.

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "apps/command_line.h"
+#include "apps/isolated_import.h"
 #include "apps/mesh_report_io.h"
 #include "geometry/surface_point_geometry.h"
 #include "planner/hand_model.h"
@@ -64,10 +65,9 @@ int main(int argc, char** argv) {
   if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-inspect")) return *code;
   return grasp::io::RunTool("grasp-inspect", [&]() -> int {
     grasp::geometry::MeshLoadOptions options;
-    options.isolate_import = true;  // a file that crashes assimp is bad input, not the end of the tool
     if (!units.empty()) options.scale_to_m = grasp::geometry::MetresPer(grasp::geometry::ParseLengthUnit(units));
     if (scale > 0.0) options.scale_to_m = scale;
-    grasp::geometry::LoadedMesh loaded = grasp::geometry::LoadMesh(path, options);
+    grasp::geometry::LoadedMesh loaded = grasp::io::LoadMeshIsolated(path, options);  // a crash in assimp is bad input
     const grasp::geometry::MeshReport report = grasp::geometry::OrientAndValidate(&loaded.mesh);
     if (!points_path.empty()) {
       const std::vector<Eigen::Vector3d> points = ReadPoints(points_path);

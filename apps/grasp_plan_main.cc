@@ -16,6 +16,7 @@
 
 #include "apps/command_line.h"
 #include "apps/file_io.h"
+#include "apps/isolated_import.h"
 #include "apps/plan_json.h"
 #include "apps/plan_options.h"
 #include "geometry/mesh_loader.h"
@@ -53,7 +54,7 @@ void LoadAndPlan(Run* run, const std::string& path, const grasp::geometry::MeshL
   if (request.time_limit > 0)  // the limit covers loading too
     request.deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                    std::chrono::duration<double>(request.time_limit));
-  run->loaded = grasp::geometry::LoadMesh(path, load);
+  run->loaded = grasp::io::LoadMeshIsolated(path, load);  // a file that crashes assimp is bad input
   run->result = grasp::planner::PlanGrasps(run->loaded.mesh, hand, request);
 }
 

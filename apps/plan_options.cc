@@ -90,7 +90,6 @@ planner::GraspPlanRequest MakeRequest(const PlanOptions& o) {
 
 geometry::MeshLoadOptions MakeLoadOptions(const PlanOptions& o) {
   geometry::MeshLoadOptions load;
-  load.isolate_import = true;  // a file that crashes assimp is bad input, not the end of the tool
   if (!o.units.empty()) load.scale_to_m = geometry::MetresPer(geometry::ParseLengthUnit(o.units));
   if (o.scale) load.scale_to_m = *o.scale;
   return load;

@@ -4,37 +4,14 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
-#include <poll.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cerrno>
-#include <chrono>
 #include <cmath>
-#include <csignal>
-#include <cstdint>
-#include <cstring>
 #include <functional>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
-
-// assimp 5.2 as Debian builds it checks its own invariants with ai_assert, and the
-// library's handler for a failed one aborts the process. Malformed files reach them (found
-// by fuzz_mesh_import: an OFF face with a garbage vertex count fails an assert in the
-// triangulation step), so a bad file would kill grasp-plan instead of being reported. This
-// definition takes the place of the library's (ELF symbol interposition: the executable's
-// definition wins) and throws instead; Importer::ReadFile() catches it, frees the scene
-// and returns none, and LoadMesh() reports the file as one assimp cannot read.
-// tests/geometry/mesh_loader_test.cc checks that such a file is an error, not an abort.
-namespace Assimp {
-void aiAssertViolation(const char* expression, const char* file, int line) {
-  throw std::runtime_error(std::string("assimp's check failed: ") + expression + " (" + file + ":" +
-                           std::to_string(line) + ")");
-}
-}  // namespace Assimp
 
 namespace grasp::geometry {
 namespace {
@@ -43,19 +20,14 @@ namespace {
   throw std::invalid_argument(name + ": " + what);
 }
 
-/// Raw geometry gathered from a scene, before welding.
-struct Soup {
-  std::vector<Eigen::Vector3d> points;
-  std::vector<Eigen::Vector3i> faces;
-  MeshLoadReport report;
-};
+using Soup = TriangleSoup;
 
 void CollectNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, double scale,
                  Soup* soup) {
   const aiMatrix4x4 transform = parent * node.mTransformation;
   for (unsigned m = 0; m < node.mNumMeshes; ++m) {
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
-    ++soup->report.meshes;
+    ++soup->meshes;
     const int base = static_cast<int>(soup->points.size());
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
       const aiVector3D p = transform * mesh.mVertices[v];
@@ -64,7 +36,7 @@ void CollectNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& pa
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
       if (face.mNumIndices != 3) {  // points and lines (polygons were triangulated)
-        ++soup->report.points_and_lines;
+        ++soup->points_and_lines;
         continue;
       }
       soup->faces.emplace_back(base + static_cast<int>(face.mIndices[0]),
@@ -101,7 +73,7 @@ Soup SceneToSoup(const aiScene* scene, const Assimp::Importer& importer, const s
 /// Welds and checks the triangles (MakeMesh()) and reports what loading dropped.
 LoadedMesh SoupToMesh(const Soup& soup, const std::string& name) {
   if (soup.faces.empty()) {
-    Fail(name, soup.report.points_and_lines > 0
+    Fail(name, soup.points_and_lines > 0
                    ? "the scene has only points or lines, no triangles"
                    : "the scene has no triangles");
   }
@@ -111,8 +83,8 @@ LoadedMesh SoupToMesh(const Soup& soup, const std::string& name) {
   for (std::size_t i = 0; i < soup.faces.size(); ++i) F.row(i) = soup.faces[i].transpose();
   LoadedMesh loaded = MakeMesh(V, F, name);
   MeshLoadReport& report = loaded.report;
-  report.meshes = soup.report.meshes;
-  report.points_and_lines = soup.report.points_and_lines;
+  report.meshes = soup.meshes;
+  report.points_and_lines = soup.points_and_lines;
   if (report.points_and_lines > 0) {
     report.warnings.push_back(std::to_string(report.points_and_lines) +
                               " point and line primitives ignored");
@@ -120,139 +92,11 @@ LoadedMesh SoupToMesh(const Soup& soup, const std::string& name) {
   return loaded;
 }
 
-// The child's answer on the pipe: a status byte, then the error text or the soup.
-enum : char { kSoupOk = 0, kSoupError = 1 };
-
-bool WriteAll(int fd, const void* data, std::size_t size) {
-  const char* p = static_cast<const char*>(data);
-  while (size > 0) {
-    const ssize_t n = write(fd, p, size);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    p += n;
-    size -= static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-template <typename T>
-bool Take(const std::string& bytes, std::size_t* at, T* out, std::size_t count = 1) {
-  if (count == 0) return true;  // (an empty vector's data() may be null: no memcpy)
-  if (bytes.size() - *at < sizeof(T) * count) return false;
-  std::memcpy(static_cast<void*>(out), bytes.data() + *at, sizeof(T) * count);  // fixed-size Eigen vectors are plain doubles/ints
-  *at += sizeof(T) * count;
-  return true;
-}
-
-/// Runs `import` (assimp + SceneToSoup()) in a forked child and returns its soup.
-/// @throws std::invalid_argument naming the file for an import error or a crashed child.
-Soup ImportIsolated(const std::string& name, double timeout, const std::function<Soup()>& import) {
-  int fds[2];
-  if (pipe(fds) != 0) throw std::runtime_error(name + ": cannot create a pipe: " + std::strerror(errno));
-  const pid_t pid = fork();
-  if (pid < 0) {
-    close(fds[0]);
-    close(fds[1]);
-    throw std::runtime_error(name + ": cannot start the import process: " + std::strerror(errno));
-  }
-  if (pid == 0) {  // the child: import, send, exit without running the parent's cleanup
-    close(fds[0]);
-    // Die of a fault plainly, for the parent to report: handlers the parent installed (a
-    // fuzzer's, a sanitizer's, a crash reporter's) are not for the importer's faults.
-    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) signal(sig, SIG_DFL);
-    std::string message;
-    try {
-      const Soup soup = import();
-      const char status = kSoupOk;
-      const std::uint64_t counts[4] = {static_cast<std::uint64_t>(soup.report.meshes),
-                                       static_cast<std::uint64_t>(soup.report.points_and_lines),
-                                       soup.points.size(), soup.faces.size()};
-      const bool sent = WriteAll(fds[1], &status, 1) && WriteAll(fds[1], counts, sizeof counts) &&
-                        WriteAll(fds[1], soup.points.data(), soup.points.size() * sizeof(Eigen::Vector3d)) &&
-                        WriteAll(fds[1], soup.faces.data(), soup.faces.size() * sizeof(Eigen::Vector3i));
-      _exit(sent ? 0 : 4);
-    } catch (const std::exception& e) {
-      message = e.what();
-    } catch (...) {
-      message = name + ": cannot import: unknown error";
-    }
-    const char status = kSoupError;
-    const std::uint64_t length = message.size();
-    const bool sent = WriteAll(fds[1], &status, 1) && WriteAll(fds[1], &length, sizeof length) &&
-                      WriteAll(fds[1], message.data(), message.size());
-    _exit(sent ? 0 : 4);
-  }
-  close(fds[1]);
-  std::string bytes;
-  char buffer[1 << 16];
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                          std::chrono::duration<double>(timeout));
-  bool timed_out = false;
-  for (;;) {
-    const double left = std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
-    pollfd ready{fds[0], POLLIN, 0};
-    const int polled = left > 0 ? poll(&ready, 1, static_cast<int>(std::ceil(1000 * left))) : 0;
-    if (polled < 0 && errno == EINTR) continue;
-    if (polled == 0) {
-      timed_out = true;
-      kill(pid, SIGKILL);
-      break;
-    }
-    const ssize_t n = read(fds[0], buffer, sizeof buffer);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    bytes.append(buffer, static_cast<std::size_t>(n));
-  }
-  close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (timed_out) {
-    std::ostringstream out;
-    out << "cannot import: assimp's importer did not finish in " << timeout
-        << " s and was stopped (a malformed file can make it loop forever)";
-    Fail(name, out.str());
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::string how = WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status)) : "exit code " +
-                                                std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1);
-    if (WIFSIGNALED(status)) {
-      if (const char* what = sigdescr_np(WTERMSIG(status))) how += std::string(" (") + what + ")";
-    }
-    Fail(name, "cannot import: assimp's importer crashed on this file (" + how +
-                   "): it is malformed, or a variant the importer mishandles");
-  }
-  std::size_t at = 0;
-  char kind = 0;
-  if (!Take(bytes, &at, &kind)) Fail(name, "cannot import: the import process sent nothing");
-  if (kind == kSoupError) {
-    std::uint64_t length = 0;
-    Take(bytes, &at, &length);
-    throw std::invalid_argument(bytes.substr(at, static_cast<std::size_t>(length)));
-  }
-  std::uint64_t counts[4] = {0, 0, 0, 0};
-  Soup soup;
-  bool whole = Take(bytes, &at, counts, 4);
-  soup.report.meshes = static_cast<int>(counts[0]);
-  soup.report.points_and_lines = static_cast<int>(counts[1]);
-  soup.points.resize(whole ? counts[2] : 0);
-  soup.faces.resize(whole ? counts[3] : 0);
-  whole = whole && Take(bytes, &at, soup.points.data(), soup.points.size()) &&
-          Take(bytes, &at, soup.faces.data(), soup.faces.size()) && at == bytes.size();
-  if (!whole) Fail(name, "cannot import: the import process sent a short answer");
-  return soup;
-}
-
-/// Imports with assimp (in a child process with options.isolate_import) and builds the mesh.
-LoadedMesh Import(const std::string& name, const MeshLoadOptions& options, std::size_t bytes,
-                  const std::function<const aiScene*(Assimp::Importer&)>& read) {
-  auto import = [&]() {
-    Assimp::Importer importer;
-    return SceneToSoup(read(importer), importer, name, options);
-  };
-  if (!options.isolate_import) return SoupToMesh(import(), name);
-  const double timeout = options.import_timeout > 0 ? options.import_timeout : 30.0 + 2.0 * static_cast<double>(bytes) / 1e6;
-  return SoupToMesh(ImportIsolated(name, timeout, import), name);
+/// Imports with assimp in this process.
+Soup Import(const std::string& name, const MeshLoadOptions& options,
+            const std::function<const aiScene*(Assimp::Importer&)>& read) {
+  Assimp::Importer importer;
+  return SceneToSoup(read(importer), importer, name, options);
 }
 
 struct PositionHash {
@@ -398,7 +242,7 @@ LoadedMesh MakeMesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const 
   return out;
 }
 
-LoadedMesh LoadMesh(const std::string& path, const MeshLoadOptions& options) {
+TriangleSoup ImportTriangleSoup(const std::string& path, const MeshLoadOptions& options) {
   namespace fs = std::filesystem;
   CheckOptions(path, options);
   std::error_code ec;
@@ -414,17 +258,27 @@ LoadedMesh LoadMesh(const std::string& path, const MeshLoadOptions& options) {
   if (extension.empty() || !importer.IsExtensionSupported(extension)) {
     Fail(path, "unsupported format '" + extension + "' (assimp imports obj, stl, ply, off, gltf, glb, dae, 3mf, fbx and more)");
   }
-  const std::size_t bytes = static_cast<std::size_t>(fs::file_size(path, ec));
-  return Import(path, options, ec ? 0 : bytes, [&](Assimp::Importer& i) { return i.ReadFile(path, kImportFlags); });
+  return Import(path, options, [&](Assimp::Importer& i) { return i.ReadFile(path, kImportFlags); });
+}
+
+TriangleSoup ImportTriangleSoupFromMemory(const void* data, std::size_t size, const std::string& format_hint,
+                                          const std::string& name, const MeshLoadOptions& options) {
+  CheckOptions(name, options);
+  if (data == nullptr || size == 0) Fail(name, "is empty");
+  return Import(name, options, [&](Assimp::Importer& i) {
+    return i.ReadFileFromMemory(data, size, kImportFlags, format_hint.c_str());
+  });
+}
+
+LoadedMesh MeshFromTriangleSoup(const TriangleSoup& soup, const std::string& name) { return SoupToMesh(soup, name); }
+
+LoadedMesh LoadMesh(const std::string& path, const MeshLoadOptions& options) {
+  return SoupToMesh(ImportTriangleSoup(path, options), path);
 }
 
 LoadedMesh LoadMeshFromMemory(const void* data, std::size_t size, const std::string& format_hint,
                               const std::string& name, const MeshLoadOptions& options) {
-  CheckOptions(name, options);
-  if (data == nullptr || size == 0) Fail(name, "is empty");
-  return Import(name, options, size, [&](Assimp::Importer& i) {
-    return i.ReadFileFromMemory(data, size, kImportFlags, format_hint.c_str());
-  });
+  return SoupToMesh(ImportTriangleSoupFromMemory(data, size, format_hint, name, options), name);
 }
 
 bool IsImportableMeshFile(const std::string& path) {

@@ -25,19 +25,6 @@ LengthUnit ParseLengthUnit(const std::string& name);
 struct MeshLoadOptions {
   /// Multiplies every coordinate of the file to give metres (MetresPer() of its unit).
   double scale_to_m{1.0};
-  /// Run assimp's importer in a child process (fork), so that a crash inside it on a
-  /// malformed file (the Debian 12 build has such bugs: docs/bad-inputs.md) becomes
-  /// std::invalid_argument naming the file instead of the end of the caller. The child
-  /// only imports and returns the raw triangles through a pipe; welding and checks run
-  /// here. For untrusted files; the command-line tools set it. Costs a fork, the child's
-  /// cold heap and the copy of the triangles: measured 1.60 s against 1.46 s for a first
-  /// in-process load of a 1M-triangle PLY, 0.12–0.15 s against 0.07–0.10 s for the
-  /// 16k-triangle mustard bottle.
-  bool isolate_import{false};
-  /// With isolate_import: how long the importer may take (s) before it is stopped and the
-  /// file reported (assimp loops forever on some truncated files, e.g. a PLY header without
-  /// end_header). 0: 30 s plus 2 s per MB of the file (assimp reads about 15 MB/s here).
-  double import_timeout{0};
 };
 
 /// What loading did to the file's geometry; everything here is about the input, not errors.
@@ -59,7 +46,31 @@ struct LoadedMesh {
 inline constexpr double kLargeObjectSize = 2.0;
 inline constexpr double kTinyObjectSize = 0.005;
 
-/// Loads the file at `path`.
+/// The triangles of a file as the importer gives them (in metres, with the node
+/// transforms), before welding and checks: what LoadMesh() builds its mesh from.
+struct TriangleSoup {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector3i> faces;  ///< indices into points.
+  int meshes{0};            ///< assimp meshes merged.
+  int points_and_lines{0};  ///< point and line primitives dropped.
+};
+
+/// Imports the file at `path` with assimp, in this process. assimp 5.2 as Debian builds it
+/// crashes, aborts or loops forever on some malformed files (docs/bad-inputs.md): a program
+/// that reads untrusted files runs this in a child process, as the command-line tools do
+/// (apps/isolated_import.h), and turns assimp's assert into an exception
+/// (apps/assimp_assert.cc).
+/// @throws std::invalid_argument naming the file when it is missing, a directory,
+///   unreadable, of a format assimp does not import, or has no meshes, or for bad options.
+TriangleSoup ImportTriangleSoup(const std::string& path, const MeshLoadOptions& options = {});
+/// As ImportTriangleSoup(), from a buffer (see LoadMeshFromMemory()).
+TriangleSoup ImportTriangleSoupFromMemory(const void* data, std::size_t size, const std::string& format_hint,
+                                          const std::string& name, const MeshLoadOptions& options = {});
+/// Welds and checks a soup's triangles (MakeMesh()) and reports what loading dropped.
+/// @throws std::invalid_argument naming `name` when there are no triangles, as MakeMesh().
+LoadedMesh MeshFromTriangleSoup(const TriangleSoup& soup, const std::string& name);
+
+/// Loads the file at `path`: MeshFromTriangleSoup(ImportTriangleSoup()).
 /// @throws std::invalid_argument naming the file when it is missing, a directory,
 ///   unreadable, of a format assimp does not import, or when the scene has no triangles
 ///   or a non-finite coordinate, or when the options are invalid.

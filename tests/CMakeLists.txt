@@ -23,6 +23,9 @@ target_compile_definitions(grasp_json_test PRIVATE GRASP_SOURCE_DIR="${PROJECT_S
 grasp_add_test(bench_table_test apps/bench_table_test.cc)
 grasp_add_test(bench_dataset_test apps/bench_dataset_test.cc)
 grasp_add_test(bench_runner_test apps/bench_runner_test.cc)
+grasp_add_test(isolated_import_test apps/isolated_import_test.cc)
+target_link_libraries(isolated_import_test PRIVATE grasp_assimp_assert)
+target_compile_definitions(isolated_import_test PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 target_compile_definitions(bench_runner_test PRIVATE GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_test(NAME grasp_stability_cli
@@ -83,6 +86,6 @@ target_link_libraries(subdivide-mesh PRIVATE grasp::geometry)
 # compiler): an input that once crashed stays a test (scripts/fuzz.sh runs the fuzzers).
 foreach(target grasp_json hand_json mesh_import)
   add_executable(fuzz_${target}_replay fuzz/fuzz_${target}.cc fuzz/replay_main.cc)
-  target_link_libraries(fuzz_${target}_replay PRIVATE grasp::io)
+  target_link_libraries(fuzz_${target}_replay PRIVATE grasp::tools grasp_assimp_assert)
   add_test(NAME fuzz_${target}_corpus COMMAND fuzz_${target}_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
 endforeach()

@@ -1,6 +1,6 @@
-// libFuzzer target: mesh bytes through LoadMeshFromMemory() (assimp ReadFileFromMemory) as
-// the command-line tools call it (isolate_import: assimp runs in a child process, since the
-// Debian build crashes on some malformed files), validation and orientation, then the surface query and curvature at vertices and face
+// libFuzzer target: mesh bytes through LoadMeshFromMemoryIsolated() (assimp
+// ReadFileFromMemory) as the command-line tools call it (assimp runs in a child process, since
+// the Debian build crashes on some malformed files), validation and orientation, then the surface query and curvature at vertices and face
 // centres. The first byte picks the format hint (obj, stl, ply, off, glb, or none:
 // assimp's own detection). Bad input may only end in std::invalid_argument; a crash, a
 // sanitizer report, another exception or a NaN in a result is a finding.
@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "apps/isolated_import.h"
 #include "geometry/curvature.h"
 #include "geometry/mesh_loader.h"
 #include "geometry/mesh_validation.h"
@@ -21,11 +22,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 2) return 0;
   const std::string hint = kHints[data[0] % 6];
   grasp::geometry::LoadedMesh loaded;
-  grasp::geometry::MeshLoadOptions options;
-  options.isolate_import = true;
-  options.import_timeout = 3;  // a looping importer is reported well inside libFuzzer's -timeout
   try {
-    loaded = grasp::geometry::LoadMeshFromMemory(data + 1, size - 1, hint, "fuzz." + hint, options);
+    // A looping importer is reported at 3 s, well inside libFuzzer's -timeout.
+    loaded = grasp::io::LoadMeshFromMemoryIsolated(data + 1, size - 1, hint, "fuzz." + hint, {}, 3.0);
   } catch (const std::invalid_argument&) {
     return 0;
   }
