@@ -1,6 +1,7 @@
 // The planner's end-to-end cost against its baseline in the same binary: loading the same
 // mesh with assimp and building its FCL BVH (the least any collision-checked planner does).
-// Also the ranking stage's thread scaling and the cost per ranked candidate.
+// Also re-planning a prepared object, the ranking stage's thread scaling and the cost per
+// ranked candidate.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -62,6 +63,22 @@ void BM_PlanEndToEnd(benchmark::State& state) {
     state.counters[name + "_ms"] = ms / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_PlanEndToEnd)->Arg(3)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Re-planning a prepared object (a second hand, the same object): PlanGrasps() on an
+// ObjectModel built once outside the loop, so neither the load nor the FCL BVH build nor the
+// surface tools are paid again. Against BM_PlanEndToEnd/F in the same run.
+void BM_ReplanPreparedObject(benchmark::State& state) {
+  const planner::ObjectModel object(geometry::LoadMesh(kMesh).mesh);
+  planner::HandModel hand;
+  hand.fingers = static_cast<int>(state.range(0));
+  planner::GraspPlanRequest request;
+  request.max_candidates = 10000;
+  for (auto _ : state) {
+    const planner::GraspPlanResult result = planner::PlanGrasps(object, hand, request);
+    benchmark::DoNotOptimize(result.grasps.data());
+  }
+}
+BENCHMARK(BM_ReplanPreparedObject)->Arg(3)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The ranking stage alone (balance, fit, rank 10k candidates) with 1 and 2 threads,
 // timed by the planner's own stage clock; the rest of the plan is not counted.

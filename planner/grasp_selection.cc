@@ -85,13 +85,35 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
   });
   Selection out;
   std::vector<std::vector<Eigen::Vector3d>> chosen;
+  // Pools are filled in rank order with candidates whose sites are at least min_separation
+  // from every pooled candidate's (best matching): the sites are within two site spacings
+  // of where the contacts end, so a set whose sites duplicate a better one's would nearly
+  // always be a near-duplicate once placed, and placing it would only fill the pool. The
+  // pools still depend on the rank order alone, not on top_k.
+  std::vector<std::vector<Eigen::Vector3d>> pooled_sites;
+  std::size_t cursor = 0;
+  auto site_points = [&](const ContactSet& set) {
+    std::vector<Eigen::Vector3d> p(set.size);
+    for (int i = 0; i < set.size; ++i) p[i] = ctx.sites[set.site[i]].p_OC;
+    return p;
+  };
   const std::size_t top_k = static_cast<std::size_t>(settings.top_k);
-  for (std::size_t begin = 0; begin < order.size() && out.grasps.size() < top_k; begin += kSelectionPool) {
-    const std::size_t end = std::min(order.size(), begin + kSelectionPool);
-    std::vector<Placed> pool(end - begin);
+  for (int pool_index = 0; cursor < order.size() && out.grasps.size() < top_k; ++pool_index) {
+    std::vector<long> members;
+    while (cursor < order.size() && members.size() < static_cast<std::size_t>(kSelectionPool)) {
+      const long index = order[cursor++];
+      std::vector<Eigen::Vector3d> points = site_points(ranked.accepted[index]);
+      if (!SeparatedFromAll(points, pooled_sites, settings.min_separation)) {
+        ++out.rejected[static_cast<int>(CandidateRejection::kNearDuplicate)];
+        continue;
+      }
+      pooled_sites.push_back(std::move(points));
+      members.push_back(index);
+    }
+    std::vector<Placed> pool(members.size());
+    const long n_members = static_cast<long>(members.size());
 #pragma omp parallel for schedule(dynamic, 1)
-    for (std::size_t k = begin; k < end; ++k)
-      pool[k - begin] = PlaceExactly(ranked.accepted[order[k]], ctx, object, settings);
+    for (long k = 0; k < n_members; ++k) pool[k] = PlaceExactly(ranked.accepted[members[k]], ctx, object, settings);
     // Placing moves each contact by its projection onto the mesh plus at most a quarter of
     // the sliding reach, so the placed values differ from the ranked ones: re-sort the pool.
     std::vector<std::size_t> placed;
@@ -101,7 +123,7 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
     }
     std::stable_sort(placed.begin(), placed.end(), [&](std::size_t a, std::size_t b) {
       if (pool[a].rank.value != pool[b].rank.value) return pool[a].rank.value > pool[b].rank.value;
-      return ranked.accepted[order[begin + a]] < ranked.accepted[order[begin + b]];
+      return ranked.accepted[members[a]] < ranked.accepted[members[b]];
     });
     for (std::size_t i : placed) {
       if (out.grasps.size() >= top_k) break;
@@ -111,7 +133,7 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
         continue;
       }
       chosen.push_back(std::move(points));
-      const ContactSet& set = ranked.accepted[order[begin + i]];
+      const ContactSet& set = ranked.accepted[members[i]];
       const Placement& placement = pool[i].placement;
       PlannedGrasp& g = out.grasps.emplace_back();
       g.contacts = placement.contacts;
@@ -120,7 +142,7 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
       for (const Eigen::Vector3d& axis : placement.link_axes) g.approach.push_back(-axis);
       for (double tilt : placement.tilt) g.tilt_deg.push_back(tilt * 180.0 / M_PI);
       g.family = set.family;
-      g.selection_pool = static_cast<int>(begin / kSelectionPool);
+      g.selection_pool = pool_index;
       g.ranking_value = pool[i].rank.value;
     }
   }

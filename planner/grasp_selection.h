@@ -21,8 +21,9 @@ namespace grasp::planner::internal {
 /// a contact of the other (under the best matching).
 double ContactSeparation(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b);
 
-/// Candidates are placed exactly in pools of this many, in rank order; each pool's grasps
-/// are reported best first by their placed value. The pools do not depend on top_k, so the
+/// Candidates are placed exactly in pools of this many, in rank order (skipping those whose
+/// sites duplicate a pooled candidate's within min_separation); each pool's grasps are
+/// reported best first by their placed value. The pools do not depend on top_k, so the
 /// list for a smaller top_k is a prefix of the list for a larger one: the first grasp is
 /// the same for every top_k. A later pool is reached only when the earlier ones give fewer
 /// than top_k distinct grasps.
