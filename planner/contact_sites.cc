@@ -72,7 +72,7 @@ std::vector<ContactSite> PrepareContactSites(const std::vector<geometry::Surface
 SampledSites SampleContactSites(const ObjectModel& object, const HandModel& hand, double spacing,
                                 std::uint64_t seed, double penetration_tolerance,
                                 const std::optional<std::chrono::steady_clock::time_point>& deadline) {
-  const std::vector<geometry::SurfaceSample> points = geometry::SampleSurfacePoissonDisk(object.mesh(), spacing, seed);
+  const std::vector<geometry::SurfaceSample> points = object.surface_samples(spacing, seed);
   const SiteTools tools{object.mesh(), object.query(), object.curvature(), object.clearance()};
   SampledSites out;
   constexpr std::size_t kBlock = 256;

@@ -333,6 +333,12 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& mesh, const HandModel& 
   if (request.on_stage) request.on_stage(PlanStage::kPrepare);
   ObjectOptions options;
   options.max_mean_edge = hand.tip_radius;
+  // The contact sites' samples are drawn while the BVH is built, at the spacing PlanOn()
+  // will ask for.
+  options.presample_spacing = [&](const geometry::MeshReport& report) {
+    return SiteSpacing(request, hand, report.surface_area);
+  };
+  options.presample_seed = request.seed;
   const ObjectModel object(mesh, options);
   return PlanOn(object, hand, request, start, Deadline(request, start), object.prepare_seconds());
 }

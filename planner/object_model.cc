@@ -4,6 +4,9 @@
 
 #include <chrono>
 #include <exception>
+#include <map>
+#include <mutex>
+#include <utility>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -34,6 +37,10 @@ struct ObjectModel::Tools {
   std::optional<geometry::SurfaceQuery> query;
   std::optional<geometry::CurvatureEstimator> curvature;
   std::optional<geometry::ClearanceChecker> clearance;
+  // Poisson-disk samples by (spacing, seed): the presampled ones, and any a plan asked for
+  // (the same spacing and seed give the same samples, so a re-plan draws none).
+  mutable std::mutex samples_mutex;
+  mutable std::map<std::pair<double, std::uint64_t>, std::vector<geometry::SurfaceSample>> samples;
 };
 
 ObjectModel::ObjectModel(const geometry::TriangleMesh& input, const ObjectOptions& options)
@@ -67,6 +74,11 @@ ObjectModel::ObjectModel(const geometry::TriangleMesh& input, const ObjectOption
       try {
         t.query.emplace(t.mesh);
         t.curvature.emplace(t.mesh);
+        if (options.presample_spacing) {
+          const double spacing = options.presample_spacing(t.report);
+          t.samples[{spacing, options.presample_seed}] =
+              geometry::SampleSurfacePoissonDisk(t.mesh, spacing, options.presample_seed);
+        }
       } catch (...) {
         failure[1] = std::current_exception();
       }
@@ -83,6 +95,13 @@ ObjectModel::ObjectModel(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, c
 ObjectModel::~ObjectModel() = default;
 ObjectModel::ObjectModel(ObjectModel&&) noexcept = default;
 ObjectModel& ObjectModel::operator=(ObjectModel&&) noexcept = default;
+
+std::vector<geometry::SurfaceSample> ObjectModel::surface_samples(double spacing, std::uint64_t seed) const {
+  const std::lock_guard<std::mutex> lock(tools_->samples_mutex);
+  auto [at, inserted] = tools_->samples.try_emplace({spacing, seed});
+  if (inserted) at->second = geometry::SampleSurfacePoissonDisk(tools_->mesh, spacing, seed);
+  return at->second;
+}
 
 bool ObjectModel::plannable() const { return tools_->clearance.has_value(); }
 const geometry::TriangleMesh& ObjectModel::mesh() const { return tools_->mesh; }

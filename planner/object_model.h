@@ -7,12 +7,17 @@
 /// PlanGrasps() call.
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <functional>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "geometry/clearance.h"
 #include "geometry/curvature.h"
 #include "geometry/mesh_validation.h"
 #include "geometry/surface_query.h"
+#include "geometry/surface_sampling.h"
 #include "geometry/triangle_mesh.h"
 
 namespace grasp::planner {
@@ -23,10 +28,17 @@ struct ObjectOptions {
   /// the contact sites have vertices near them and the fits stay within one face. A plan
   /// from a mesh passes the hand's tip radius; 0.01 m suits fingertips of 10 mm and more.
   double max_mean_edge{0.01};
+  /// When set, also draw Poisson-disk surface samples while the FCL BVH is built, where
+  /// they cost no wall time: of the spacing (m) this gives for the prepared mesh's report
+  /// (its area), with presample_seed. A plan with the same spacing and seed takes them from
+  /// the object (surface_samples()). PlanGrasps() from a mesh sets it.
+  std::function<double(const geometry::MeshReport&)> presample_spacing;
+  std::uint64_t presample_seed{1};
 };
 
-/// An object prepared for planning. Immutable once built; every query is const and
-/// thread-safe, so one object may serve concurrent PlanGrasps() calls. Movable, not
+/// An object prepared for planning. Immutable once built (but for the surface samples it
+/// keeps, under a mutex); every query is const and thread-safe, so one object may serve
+/// concurrent PlanGrasps() calls. Movable, not
 /// copyable (the tools refer to the mesh, which stays where it is).
 class ObjectModel {
  public:
@@ -59,6 +71,12 @@ class ObjectModel {
   double smallest_principal_extent() const;
   /// Seconds the constructor took.
   double prepare_seconds() const;
+
+  /// The Poisson-disk samples of mesh() with this spacing (m) and seed
+  /// (geometry::SampleSurfacePoissonDisk()): drawn once per spacing and seed and kept (the
+  /// presampled ones included, ObjectOptions::presample_spacing), so a re-plan draws none.
+  /// Thread-safe (a mutex guards the kept samples).
+  std::vector<geometry::SurfaceSample> surface_samples(double spacing, std::uint64_t seed) const;
 
   /// @pre plannable().
   const geometry::SurfaceQuery& query() const;
