@@ -133,7 +133,7 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
       json o = AnalysisToJson(g.analysis);
       o["rank"] = i + 1;
       o["family"] = planner::ToString(g.family);
-      o["selection_pool"] = g.selection_pool;
+      o["selection_block"] = g.selection_block;
       o["ranking_value"] = Finite(g.ranking_value);
       o["ferrari_canny_epsilon"] = g.ferrari_canny ? json(*g.ferrari_canny) : json(nullptr);
       o["contacts"] = ContactsToJson(g.contacts);

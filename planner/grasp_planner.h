@@ -33,7 +33,7 @@ struct GraspPlanRequest {
   /// Equilibrium candidates to rank (the budget), > 0.
   int max_candidates{20000};
   /// Grasps to return per list, best first, > 0. The first k of a plan with a larger top_k
-  /// are the grasps of a plan with top_k = k (see internal::kSelectionPool).
+  /// are the grasps of a plan with top_k = k (see internal::kSelectionBlock).
   int top_k{10};
   /// No two reported grasps of one list have all their contacts (under the best matching)
   /// closer than this (m, ≥ 0); default the hand's tip radius. 0 allows duplicates.
@@ -103,10 +103,10 @@ struct PlannedGrasp {
   std::vector<Eigen::Vector3d> approach;
   std::vector<double> tilt_deg;  ///< see `contacts` (deg).
   CandidateFamily family{CandidateFamily::kConcurrent};
-  /// The selection pool the grasp came from (0-based; internal::kSelectionPool ranked
-  /// candidates each, in rank order): a list is best first within each pool, and a later
-  /// pool is reached only when the earlier ones gave fewer than top_k distinct grasps.
-  int selection_pool{0};
+  /// The selection block the grasp came from (0-based; internal::kSelectionBlock): a list
+  /// is best first within each block, and blocks are closed independently of top_k, so the
+  /// first grasps are the same for every top_k.
+  int selection_block{0};
   /// The sort key (N/m): λ_min(H^s_L) on the ranked modes for frictionless grasps,
   /// λ_min(H^r_L) for frictional ones.
   double ranking_value{0};

@@ -84,67 +84,76 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
     return ranked.accepted[a] < ranked.accepted[b];
   });
   Selection out;
-  std::vector<std::vector<Eigen::Vector3d>> chosen;
-  // Pools are filled in rank order with candidates whose sites are at least min_separation
-  // from every pooled candidate's (best matching): the sites are within two site spacings
-  // of where the contacts end, so a set whose sites duplicate a better one's would nearly
-  // always be a near-duplicate once placed, and placing it would only fill the pool. The
-  // pools still depend on the rank order alone, not on top_k.
-  std::vector<std::vector<Eigen::Vector3d>> pooled_sites;
-  std::size_t cursor = 0;
-  auto site_points = [&](const ContactSet& set) {
-    std::vector<Eigen::Vector3d> p(set.size);
-    for (int i = 0; i < set.size; ++i) p[i] = ctx.sites[set.site[i]].p_OC;
-    return p;
-  };
+  std::vector<std::vector<Eigen::Vector3d>> chosen;  // contact points of the grasps in `out`
   const std::size_t top_k = static_cast<std::size_t>(settings.top_k);
-  for (int pool_index = 0; cursor < order.size() && out.grasps.size() < top_k; ++pool_index) {
-    std::vector<long> members;
-    while (cursor < order.size() && members.size() < static_cast<std::size_t>(kSelectionPool)) {
-      const long index = order[cursor++];
-      std::vector<Eigen::Vector3d> points = site_points(ranked.accepted[index]);
-      if (!SeparatedFromAll(points, pooled_sites, settings.min_separation)) {
-        ++out.rejected[static_cast<int>(CandidateRejection::kNearDuplicate)];
-        continue;
-      }
-      pooled_sites.push_back(std::move(points));
-      members.push_back(index);
-    }
-    std::vector<Placed> pool(members.size());
-    const long n_members = static_cast<long>(members.size());
-#pragma omp parallel for schedule(dynamic, 1)
-    for (long k = 0; k < n_members; ++k) pool[k] = PlaceExactly(ranked.accepted[members[k]], ctx, object, settings);
-    // Placing moves each contact by its projection onto the mesh plus at most a quarter of
-    // the sliding reach, so the placed values differ from the ranked ones: re-sort the pool.
-    std::vector<std::size_t> placed;
-    for (std::size_t i = 0; i < pool.size(); ++i) {
-      if (pool[i].rejection) ++out.rejected[static_cast<int>(*pool[i].rejection)];
-      else placed.push_back(i);
-    }
-    std::stable_sort(placed.begin(), placed.end(), [&](std::size_t a, std::size_t b) {
-      if (pool[a].rank.value != pool[b].rank.value) return pool[a].rank.value > pool[b].rank.value;
-      return ranked.accepted[members[a]] < ranked.accepted[members[b]];
+  // A block: the placed candidates of consecutive pools, until they give kSelectionBlock
+  // distinct grasps (or the candidates run out); sorted by placed value, best first.
+  struct Entry {
+    long index;  // into ranked.accepted
+    Placed placed;
+  };
+  std::vector<Entry> block;
+  int block_index = 0;
+  // The block's grasps in order: best first, each at least min_separation from every grasp
+  // of the earlier blocks and every better one of this block.
+  auto distinct_in_block = [&]() {
+    std::vector<std::size_t> order_in_block(block.size());
+    std::iota(order_in_block.begin(), order_in_block.end(), 0);
+    std::stable_sort(order_in_block.begin(), order_in_block.end(), [&](std::size_t a, std::size_t b) {
+      if (block[a].placed.rank.value != block[b].placed.rank.value)
+        return block[a].placed.rank.value > block[b].placed.rank.value;
+      return ranked.accepted[block[a].index] < ranked.accepted[block[b].index];
     });
-    for (std::size_t i : placed) {
-      if (out.grasps.size() >= top_k) break;
-      std::vector<Eigen::Vector3d> points = ContactPoints(pool[i].placement.contacts);
-      if (!SeparatedFromAll(points, chosen, settings.min_separation)) {
-        ++out.rejected[static_cast<int>(CandidateRejection::kNearDuplicate)];
-        continue;
-      }
-      chosen.push_back(std::move(points));
-      const ContactSet& set = ranked.accepted[members[i]];
-      const Placement& placement = pool[i].placement;
-      PlannedGrasp& g = out.grasps.emplace_back();
-      g.contacts = placement.contacts;
-      g.sites.assign(set.site.begin(), set.site.begin() + set.size);
-      g.fingertip_centers = placement.centres;
-      for (const Eigen::Vector3d& axis : placement.link_axes) g.approach.push_back(-axis);
-      for (double tilt : placement.tilt) g.tilt_deg.push_back(tilt * 180.0 / M_PI);
-      g.family = set.family;
-      g.selection_pool = pool_index;
-      g.ranking_value = pool[i].rank.value;
+    std::vector<std::size_t> kept;
+    std::vector<std::vector<Eigen::Vector3d>> seen = chosen;
+    for (std::size_t i : order_in_block) {
+      std::vector<Eigen::Vector3d> points = ContactPoints(block[i].placed.placement.contacts);
+      if (!SeparatedFromAll(points, seen, settings.min_separation)) continue;
+      seen.push_back(std::move(points));
+      kept.push_back(i);
     }
+    return kept;
+  };
+  auto close_block = [&](const std::vector<std::size_t>& kept) {
+    for (std::size_t i : kept) {
+      if (out.grasps.size() >= top_k) break;
+      const ContactSet& set = ranked.accepted[block[i].index];
+      const Placed& p = block[i].placed;
+      chosen.push_back(ContactPoints(p.placement.contacts));
+      PlannedGrasp& g = out.grasps.emplace_back();
+      g.contacts = p.placement.contacts;
+      g.sites.assign(set.site.begin(), set.site.begin() + set.size);
+      g.fingertip_centers = p.placement.centres;
+      for (const Eigen::Vector3d& axis : p.placement.link_axes) g.approach.push_back(-axis);
+      for (double tilt : p.placement.tilt) g.tilt_deg.push_back(tilt * 180.0 / M_PI);
+      g.family = set.family;
+      g.selection_block = block_index;
+      g.ranking_value = p.rank.value;
+    }
+    // Near-duplicates: the block's placed candidates not kept (those past top_k excepted).
+    out.rejected[static_cast<int>(CandidateRejection::kNearDuplicate)] +=
+        static_cast<long>(block.size() - kept.size());
+    block.clear();
+    ++block_index;
+  };
+  for (std::size_t begin = 0; begin < order.size() && out.grasps.size() < top_k; begin += kSelectionPool) {
+    const std::size_t end = std::min(order.size(), begin + kSelectionPool);
+    std::vector<Placed> pool(end - begin);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::size_t k = begin; k < end; ++k)
+      pool[k - begin] = PlaceExactly(ranked.accepted[order[k]], ctx, object, settings);
+    for (std::size_t i = 0; i < pool.size(); ++i) {
+      if (pool[i].rejection) {
+        ++out.rejected[static_cast<int>(*pool[i].rejection)];
+      } else {
+        block.push_back({order[begin + i], std::move(pool[i])});
+      }
+    }
+    // Placing moves each contact by its projection onto the mesh plus at most a quarter of
+    // the sliding reach, so the placed values differ from the ranked ones: the block is
+    // sorted by them once it is complete.
+    const std::vector<std::size_t> kept = distinct_in_block();
+    if (kept.size() >= static_cast<std::size_t>(kSelectionBlock) || end == order.size()) close_block(kept);
   }
   // The full analysis of the chosen ones only (the force-range scan is the costly part).
   // The contacts were validated above, so nothing should throw here; should anything, it

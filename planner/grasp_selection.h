@@ -21,13 +21,15 @@ namespace grasp::planner::internal {
 /// a contact of the other (under the best matching).
 double ContactSeparation(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b);
 
-/// Candidates are placed exactly in pools of this many, in rank order (skipping those whose
-/// sites duplicate a pooled candidate's within min_separation); each pool's grasps are
-/// reported best first by their placed value. The pools do not depend on top_k, so the
-/// list for a smaller top_k is a prefix of the list for a larger one: the first grasp is
-/// the same for every top_k. A later pool is reached only when the earlier ones give fewer
-/// than top_k distinct grasps.
-inline constexpr int kSelectionPool = 64;
+/// Candidates are placed exactly in pools of kSelectionPool, in rank order (in parallel
+/// within a pool). The placed candidates of consecutive pools form a block, closed as soon as
+/// it holds kSelectionBlock distinct grasps (or the candidates run out); a block's grasps
+/// are reported best first by their placed value. Neither depends on top_k, so the list for
+/// a smaller top_k is a prefix of the list for a larger one (the first grasp is the same for
+/// every top_k), and a list is best first within each block: for top_k ≤ kSelectionBlock,
+/// best first throughout.
+inline constexpr int kSelectionPool = 32;
+inline constexpr int kSelectionBlock = 10;
 
 struct SelectionSettings {
   StiffnessModel model{StiffnessModel::kFrictionless};

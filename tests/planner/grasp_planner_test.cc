@@ -58,8 +58,8 @@ void CheckGraspsIndependently(const TriangleMesh& input, const HandModel& hand, 
     const PlannedGrasp& grasp = grasps[g];
     ASSERT_EQ(static_cast<int>(grasp.contacts.size()), hand.fingers);
     // Sorted, best first within each selection pool (internal::kSelectionPool).
-    if (g > 0 && grasp.selection_pool != grasps[g - 1].selection_pool) {
-      EXPECT_GT(grasp.selection_pool, grasps[g - 1].selection_pool);
+    if (g > 0 && grasp.selection_block != grasps[g - 1].selection_block) {
+      EXPECT_GT(grasp.selection_block, grasps[g - 1].selection_block);
       previous = std::numeric_limits<double>::infinity();
     }
     EXPECT_LE(grasp.ranking_value, previous);
