@@ -28,7 +28,7 @@ double ContactSeparation(const std::vector<Eigen::Vector3d>& a, const std::vecto
 /// a smaller top_k is a prefix of the list for a larger one (the first grasp is the same for
 /// every top_k), and a list is best first within each block: for top_k ≤ kSelectionBlock,
 /// best first throughout.
-inline constexpr int kSelectionPool = 32;
+inline constexpr int kSelectionPool = 16;
 inline constexpr int kSelectionBlock = 10;
 
 struct SelectionSettings {
