@@ -65,8 +65,9 @@ Evaluation EvaluateProposals(const std::vector<ContactSet>& proposals, const Pla
       for (long i = begin; i < end; ++i) {
         Outcome& e = block[i - begin];
         PatchesOf(proposals[i], ctx.sites, &patches);
-        e.rejection = model == StiffnessModel::kFrictional ? PlaceInCones(patches, ctx, &placement)
-                                                           : Place(patches, ctx, ctx.max_offset, &placement);
+        e.rejection = model == StiffnessModel::kFrictional
+                          ? PlaceInCones(patches, ctx, &placement, &proposals[i])
+                          : Place(patches, ctx, ctx.max_offset, &placement, nullptr, &proposals[i]);
         if (!e.rejection && rank) e.rank = Rank(placement.contacts, ctx, model);
       }
     }

@@ -1,6 +1,7 @@
 #include "planner/contact_sites.h"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "geometry/surface_point_geometry.h"
@@ -35,10 +36,10 @@ ContactSite Prepare(const geometry::SurfaceSample& sample, const SiteTools& tool
   site.d1_C = curvature.d1;
   site.kappa1 = curvature.kappa1;
   site.kappa2 = curvature.kappa2;
+  site.link_axis = site.nhat_C;
   const double r = hand.tip_radius;
   const double kappa_f = hand.fingertip_curvature();
   const Eigen::Vector3d c_O = hand.FingertipCentre(site.p_OC, site.nhat_C);
-  const Eigen::Vector3d link_end = c_O + hand.link_length * site.nhat_C;
   if (!curvature.valid) {
     site.rejection = SiteRejection::kNoCurvature;
   } else if (tools.query.NearCrease(point, hand.crease_reach(), &site.nhat_C)) {
@@ -47,16 +48,58 @@ ContactSite Prepare(const geometry::SurfaceSample& sample, const SiteTools& tool
     site.rejection = SiteRejection::kTighterConcavity;
   } else if (tools.clearance.FingertipPenetrates(site.p_OC, site.nhat_C, r, delta)) {
     site.rejection = SiteRejection::kTipPenetrates;
-  } else if (table && (table->SphereHits(c_O, r) || table->CapsuleHits(c_O, link_end, hand.finger_link_radius()))) {
+  } else if (table && table->SphereHits(c_O, r)) {
     site.rejection = SiteRejection::kBelowTable;
-  } else if (hand.link_length > 0 &&
-             tools.clearance.LinkHits(c_O, site.nhat_C, hand.finger_link_radius(), hand.link_length)) {
-    site.rejection = SiteRejection::kLinkHits;
+  } else {
+    // The link: along the normal if it fits, else the first direction of the cone that does.
+    auto blocked = [&](const Eigen::Vector3d& axis) -> std::optional<SiteRejection> {
+      if (table && table->CapsuleHits(c_O, c_O + hand.link_length * axis, hand.finger_link_radius()))
+        return SiteRejection::kBelowTable;
+      if (hand.link_length > 0 && tools.clearance.LinkHits(c_O, axis, hand.finger_link_radius(), hand.link_length))
+        return SiteRejection::kLinkHits;
+      return std::nullopt;
+    };
+    const std::optional<SiteRejection> along_normal = blocked(site.nhat_C);
+    if (along_normal) {
+      site.rejection = *along_normal;
+      const std::optional<Eigen::Vector3d> up = table ? std::optional<Eigen::Vector3d>(hand.table->nhat) : std::nullopt;
+      for (const Eigen::Vector3d& axis : LinkAxisCandidates(site.nhat_C, site.d1_C, up)) {
+        if (!blocked(axis)) {
+          site.link_axis = axis;
+          site.rejection = SiteRejection::kUsable;
+          break;
+        }
+      }
+    }
   }
   return site;
 }
 
 }  // namespace
+
+std::vector<Eigen::Vector3d> LinkAxisCandidates(const Eigen::Vector3d& nhat, const Eigen::Vector3d& d1,
+                                                const std::optional<Eigen::Vector3d>& up) {
+  // The first azimuth: toward `up` in the tangent plane (when it has a tangent part).
+  Eigen::Vector3d first = d1;
+  if (up) {
+    const Eigen::Vector3d tangent = *up - up->dot(nhat) * nhat;
+    if (tangent.norm() > 1e-6) first = tangent.normalized();
+  }
+  const Eigen::Vector3d second = nhat.cross(first);
+  std::vector<Eigen::Vector3d> axes;
+  constexpr int kTilts = 3, kAzimuths = 8;
+  for (int t = 1; t <= kTilts; ++t) {
+    const double tilt = kLinkConeDeg * M_PI / 180.0 * t / kTilts;
+    for (int a = 0; a < kAzimuths; ++a) {
+      // Azimuths in the order 0, +45°, -45°, +90°, -90°, ... from `first`.
+      const int k = (a + 1) / 2 * (a % 2 ? 1 : -1);
+      const double phi = 2 * M_PI * k / kAzimuths;
+      axes.push_back((std::cos(tilt) * nhat + std::sin(tilt) * (std::cos(phi) * first + std::sin(phi) * second))
+                         .normalized());
+    }
+  }
+  return axes;
+}
 
 std::vector<ContactSite> PrepareContactSites(const std::vector<geometry::SurfaceSample>& points, const SiteTools& tools,
                                              const HandModel& hand, double penetration_tolerance) {

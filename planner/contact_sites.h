@@ -29,8 +29,8 @@ enum class SiteRejection {
   kNearCrease,        ///< a crease or boundary within HandModel::crease_reach(): no smooth contact.
   kTighterConcavity,  ///< κ + κ_f ≤ 0: a concavity tighter than the fingertip.
   kTipPenetrates,     ///< the fingertip sphere cuts into the object elsewhere.
-  kLinkHits,          ///< the finger link along the approach hits the object.
-  kBelowTable,        ///< the fingertip or the link reaches into the table.
+  kLinkHits,          ///< the finger link hits the object along every direction tried.
+  kBelowTable,        ///< the fingertip, or the link along every direction tried, reaches into the table.
 };
 inline constexpr int kSiteRejectionCount = 7;
 
@@ -43,9 +43,27 @@ struct ContactSite {
   Eigen::Vector3d nhat_C{Eigen::Vector3d::UnitZ()}; ///< fitted outward unit normal.
   Eigen::Vector3d d1_C{Eigen::Vector3d::UnitX()};   ///< direction of kappa1, ⊥ nhat_C.
   double kappa1{0}, kappa2{0};  ///< principal curvatures (1/m), convex > 0.
+  /// Unit direction of the finger link from the fingertip centre (out of the object): the
+  /// outward normal when the link fits along it, else the first direction of a fixed search
+  /// within kLinkConeDeg of it that fits (FindLinkAxis()). The finger approaches along its
+  /// opposite.
+  Eigen::Vector3d link_axis{Eigen::Vector3d::UnitZ()};
   SiteRejection rejection{SiteRejection::kUsable};
+  /// The link runs along the (fitted) normal. Either way a contact that slides from the site
+  /// turns its link with its normal (placement.h).
+  bool link_along_normal() const { return link_axis == nhat_C; }
   bool usable() const { return rejection == SiteRejection::kUsable; }
 };
+
+/// How far a finger link may turn from the contact normal (deg): a finger approaching more
+/// obliquely than this would slide off rather than press.
+inline constexpr double kLinkConeDeg = 45.0;
+
+/// The link directions tried for a site whose normal is blocked, in order: tilts of 15°,
+/// 30° and 45° from nhat, each at 8 azimuths about it, the first azimuth toward `up` (the
+/// table's normal; else d1), so that a finger over a table comes from above. Unit vectors.
+std::vector<Eigen::Vector3d> LinkAxisCandidates(const Eigen::Vector3d& nhat, const Eigen::Vector3d& d1,
+                                                const std::optional<Eigen::Vector3d>& up);
 
 /// The object-side tools a site needs, built once per mesh.
 struct SiteTools {

@@ -55,7 +55,7 @@ Placed PlaceExactly(const ContactSet& set, const PlacementContext& ctx, const Ob
     // The sites lie on the mesh with their own normals: nothing to polish.
     std::vector<SurfacePatch> patches;
     PatchesOf(set, ctx.sites, &patches);
-    if (PlaceInCones(patches, ctx, &p.placement)) p.rejection = CandidateRejection::kFinalOutsideFrictionCones;
+    if (PlaceInCones(patches, ctx, &p.placement, &set)) p.rejection = CandidateRejection::kFinalOutsideFrictionCones;
   } else {
     p.rejection = Polish(set, ctx, object.query(), object.curvature(), &p.placement);
   }

@@ -1,5 +1,6 @@
 #include "planner/placement.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "geometry/surface_point_geometry.h"
@@ -27,6 +28,16 @@ std::optional<CandidateRejection> FitFingers(const Placement& placement, const H
 
 namespace {
 
+/// The link axis of contact i: along its normal, or, where its site's link is tilted from
+/// the site's normal, that link turned as the normal turned from the site to the contact
+/// (the least rotation), so it keeps its tilt within the cone.
+Eigen::Vector3d LinkAxis(const PlacementContext& ctx, const ContactSet* set, int i, const Eigen::Vector3d& nhat) {
+  if (set == nullptr) return nhat;
+  const ContactSite& site = ctx.sites[set->site[i]];
+  if (site.link_along_normal()) return nhat;
+  return (Eigen::Quaterniond::FromTwoVectors(site.nhat_C, nhat) * site.link_axis).normalized();
+}
+
 /// Sizes a placement for n contacts.
 void Resize(int n, Placement* out) {
   out->contacts.resize(n);
@@ -37,7 +48,8 @@ void Resize(int n, Placement* out) {
 }  // namespace
 
 std::optional<CandidateRejection> Place(const std::vector<SurfacePatch>& patches, const PlacementContext& ctx,
-                                        double max_offset, Placement* out, const geometry::SurfaceQuery* query) {
+                                        double max_offset, Placement* out, const geometry::SurfaceQuery* query,
+                                        const ContactSet* set) {
   const int n_contacts = static_cast<int>(patches.size());
   std::vector<Eigen::Vector3d> p(n_contacts), n(n_contacts);
   const std::optional<RefinedContacts> refined = RefineOnSurface(patches, ctx.p_ref, ctx.L, max_offset, ctx.max_tilt);
@@ -68,13 +80,13 @@ std::optional<CandidateRejection> Place(const std::vector<SurfacePatch>& patches
     c.kappa_f = kappa_f;
     c.k_C = ctx.hand.stiffness;
     out->centres[i] = ctx.hand.FingertipCentre(c.p_OC, c.nhat_C);
-    out->link_axes[i] = c.nhat_C;
+    out->link_axes[i] = LinkAxis(ctx, set, i, c.nhat_C);
   }
   return FitFingers(*out, ctx.hand);
 }
 
 std::optional<CandidateRejection> PlaceInCones(const std::vector<SurfacePatch>& patches, const PlacementContext& ctx,
-                                               Placement* out) {
+                                               Placement* out, const ContactSet* set) {
   const int n_contacts = static_cast<int>(patches.size());
   std::vector<Eigen::Vector3d> p(n_contacts), n(n_contacts);
   for (int i = 0; i < n_contacts; ++i) {
@@ -98,7 +110,7 @@ std::optional<CandidateRejection> PlaceInCones(const std::vector<SurfacePatch>& 
     c.k_C = ctx.hand.stiffness;
     c.f_C = balanced->f_C[i];
     out->centres[i] = ctx.hand.FingertipCentre(c.p_OC, c.nhat_C);
-    out->link_axes[i] = c.nhat_C;
+    out->link_axes[i] = LinkAxis(ctx, set, i, c.nhat_C);
   }
   return FitFingers(*out, ctx.hand);
 }
@@ -109,7 +121,7 @@ std::optional<CandidateRejection> Polish(const ContactSet& set, const PlacementC
   Placement ranked;
   std::vector<SurfacePatch> patches;
   PatchesOf(set, ctx.sites, &patches);
-  if (Place(patches, ctx, ctx.max_offset, &ranked)) return CandidateRejection::kFinalNoEquilibriumOnMesh;
+  if (Place(patches, ctx, ctx.max_offset, &ranked, nullptr, &set)) return CandidateRejection::kFinalNoEquilibriumOnMesh;
   const double kappa_f = ctx.hand.fingertip_curvature();
   for (int i = 0; i < set.size; ++i) {
     const geometry::SurfacePointGeometry g =
@@ -120,7 +132,7 @@ std::optional<CandidateRejection> Polish(const ContactSet& set, const PlacementC
     patches[i] = SurfacePatch{g.projection.p_OS, g.curvature.nhat, g.curvature.d1, g.curvature.kappa1,
                               g.curvature.kappa2};
   }
-  if (Place(patches, ctx, 0.25 * ctx.max_offset, out, &query)) return CandidateRejection::kFinalNoEquilibriumOnMesh;
+  if (Place(patches, ctx, 0.25 * ctx.max_offset, out, &query, &set)) return CandidateRejection::kFinalNoEquilibriumOnMesh;
   return std::nullopt;
 }
 

@@ -53,14 +53,17 @@ std::optional<CandidateRejection> FitFingers(const Placement& placement, const H
 /// (BalanceForces()), turns each normal onto its force, and fits the fingers. With
 /// `query`, the contacts are first projected onto the mesh (a patch is the fitted surface,
 /// within the mesh's noise of it).
+/// With `set` (the sites of the patches), each link takes its site's link axis
+/// (ContactSite::link_axis) where that is not the normal; without, every link runs along
+/// its contact's normal.
 std::optional<CandidateRejection> Place(const std::vector<SurfacePatch>& patches, const PlacementContext& ctx,
                                         double max_offset, Placement* out,
-                                        const geometry::SurfaceQuery* query = nullptr);
+                                        const geometry::SurfaceQuery* query = nullptr, const ContactSet* set = nullptr);
 
 /// Frictional placement: the contacts stay on their sites with the surface's own normals,
 /// and the balanced forces must lie inside the friction cones (|f_t| ≤ μ f_n).
 std::optional<CandidateRejection> PlaceInCones(const std::vector<SurfacePatch>& patches, const PlacementContext& ctx,
-                                               Placement* out);
+                                               Placement* out, const ContactSet* set = nullptr);
 
 /// A ranked frictionless set made exact for reporting: placed on its sites' patches (which
 /// are extrapolated up to max_offset), the surface described afresh where the contacts

@@ -224,7 +224,7 @@ fi
 if jq -e '(.recommended | length) > 0 and .recommended[0] == {"list": "grasps", "rank": 1}
           and ([.grasps[] | . as $g | range(0; $g.contacts | length) as $i
                 | ($g.approach_directions[$i] as $a | $g.contacts[$i].normal as $n
-                   | ($a[0] * $n[0] + $a[1] * $n[1] + $a[2] * $n[2]) < -0.999999)] | all)
+                   | ($a[0] * $n[0] + $a[1] * $n[1] + $a[2] * $n[2]) < -0.7)] | all)
           and .request.min_separation == 0.01' "$tmp/plan.json" >/dev/null; then
   ok
 else

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "planner/object_model.h"
 #include "tests/geometry/analytic_meshes.h"
@@ -38,17 +39,40 @@ TEST(ContactSitesTest, EverySiteOfASphereHoldsAFingertip) {
 }
 
 TEST(ContactSitesTest, ATableRejectsTheSitesItsFingersWouldReachInto) {
+  // A table 5 mm under a sphere of 40 mm: on the lower half a tip fits down to 44° below
+  // the equator, but a link along the normal points down into the table; tilted up within
+  // the cone it clears.
   HandModel hand;
-  hand.table = TablePlane{Vector3d::UnitZ(), 0.0};  // through the sphere's equator
+  const double floor = -0.045;
+  hand.table = TablePlane{Vector3d::UnitZ(), floor};
   const ObjectModel object(Sphere(0.04));
   const SampledSites s = SampleContactSites(object, hand, 0.006, 1, 2e-4, std::nullopt);
+  int tilted = 0;
   for (const ContactSite& site : s.sites) {
     const Vector3d centre = hand.FingertipCentre(site.p_OC, site.nhat_C);
-    const Vector3d end = centre + hand.link_length * site.nhat_C;
-    const bool reaches = centre.z() < hand.tip_radius || end.z() < hand.finger_link_radius();
-    EXPECT_EQ(site.rejection == SiteRejection::kBelowTable, reaches) << site.p_OC.transpose();
+    auto link_reaches = [&](const Vector3d& axis) {
+      const double lowest = std::min(centre.z(), (centre + hand.link_length * axis).z());
+      return lowest - hand.finger_link_radius() < floor;
+    };
+    const bool tip_reaches = centre.z() - hand.tip_radius < floor;
+    if (site.usable()) {
+      // Clear of the table along its link, within the cone about its normal.
+      EXPECT_FALSE(tip_reaches || link_reaches(site.link_axis)) << site.p_OC.transpose();
+      EXPECT_GE(site.link_axis.dot(site.nhat_C), std::cos(kLinkConeDeg * M_PI / 180) - 1e-12);
+      if (!site.link_along_normal()) {
+        ++tilted;
+        EXPECT_TRUE(link_reaches(site.nhat_C));  // tilted only where the normal is blocked
+      }
+    } else if (site.rejection == SiteRejection::kBelowTable) {
+      // Every direction tried reaches into the table.
+      bool all = link_reaches(site.nhat_C);
+      for (const Vector3d& axis : LinkAxisCandidates(site.nhat_C, site.d1_C, Vector3d::UnitZ()))
+        all = all && link_reaches(axis);
+      EXPECT_TRUE(tip_reaches || all) << site.p_OC.transpose();
+    }
   }
   EXPECT_GT(Count(s.sites, SiteRejection::kBelowTable), 0);
+  EXPECT_GT(tilted, 20);
 }
 
 TEST(ContactSitesTest, AConcavityTighterThanTheTipIsRejected) {

@@ -14,6 +14,7 @@
 #include "geometry/mesh_loader.h"
 #include "geometry/mesh_validation.h"
 #include "geometry/surface_query.h"
+#include "planner/contact_sites.h"
 #include "planner/grasp_selection.h"
 #include "stability/grasp_quality.h"
 #include "tests/geometry/analytic_meshes.h"
@@ -84,9 +85,9 @@ void CheckGraspsIndependently(const TriangleMesh& input, const HandModel& hand, 
       }
       // Every finger presses with at least its share of the grip force, as a normal force.
       EXPECT_GE(fn, request.min_force_share * hand.grip_force * (1 - 1e-12));
-      // The approach points into the object (MoveIt's convention).
+      // The approach points into the object (MoveIt's convention), within the link cone.
       EXPECT_NEAR(grasp.approach[i].norm(), 1.0, 1e-12);
-      EXPECT_LT(grasp.approach[i].dot(c.nhat_C), -1 + 1e-12);
+      EXPECT_LT(grasp.approach[i].dot(c.nhat_C), -std::cos(kLinkConeDeg * M_PI / 180) + 1e-9);
       normal_sum += fn;
       force += c.f_C;
       moment += (c.p_OC - result.reference_point).cross(c.f_C);
@@ -94,10 +95,16 @@ void CheckGraspsIndependently(const TriangleMesh& input, const HandModel& hand, 
       const Vector3d centre = c.p_OC + r * c.nhat_C;
       EXPECT_NEAR((centre - grasp.fingertip_centers[i]).norm(), 0, 1e-12);
       EXPECT_GE(BruteForceNearest(mesh, centre).distance, r - request.penetration_tolerance - 1e-12);
-      // The link keeps its radius from the object along its axis.
+      // The link keeps its radius from the object, and from the table, along its axis.
       for (int k = 0; k <= 10; ++k) {
         const Vector3d q = centre - (hand.link_length * k / 10.0) * grasp.approach[i];  // the link: out of the object
         EXPECT_GE(BruteForceNearest(mesh, q).distance, hand.finger_link_radius() - 1e-12) << "link point " << k;
+        if (hand.table) {
+          EXPECT_GE(hand.table->nhat.dot(q) - hand.table->offset, hand.finger_link_radius() - 1e-12) << "link point " << k;
+        }
+      }
+      if (hand.table) {
+        EXPECT_GE(hand.table->nhat.dot(centre) - hand.table->offset, r - 1e-12);
       }
       // Fingers apart, within the span.
       for (std::size_t j = 0; j < i; ++j) {
@@ -571,6 +578,30 @@ TEST(GraspPlannerTest, AnOpenMeshSaysItsReferencePointIsTheSurfaceCentroid) {
   const GraspPlanResult result = PlanGrasps(tube, HandModel{}, GraspPlanRequest{});
   EXPECT_FALSE(result.mesh_report.centroid_is_volumetric);
   EXPECT_THAT(result.warnings, ::testing::Contains(HasSubstr("reference point is the centroid of its surface")));
+}
+
+TEST(GraspPlannerTest, LinksTiltWithinTheConeToReachUnderAnOverhang) {
+  // A sphere of 40 mm held 5 mm above a table: on its lower half a fingertip fits down to
+  // 44° below the equator, but a link along the normal would run into the table. Links
+  // tilted up (within 45° of the normal) reach those contacts; every grasp is re-checked
+  // against the mesh and the table along its own link.
+  geometry::TriangleMesh sphere = geometry::testing::MakeCubeSphere(24);
+  sphere.V *= 0.04;
+  HandModel hand;
+  hand.fingers = 4;
+  hand.friction = 0.5;
+  hand.table = TablePlane{Vector3d::UnitZ(), -0.045};
+  GraspPlanRequest request;
+  request.top_k = 20;
+  const GraspPlanResult result = PlanGrasps(sphere, hand, request);
+  ASSERT_FALSE(result.grasps.empty() && result.frictional_grasps.empty()) << result.message;
+  CheckPlanIndependently(sphere, hand, request, result, 6.0);
+  int tilted_below = 0;
+  for (const auto* list : {&result.grasps, &result.frictional_grasps})
+    for (const PlannedGrasp& g : *list)
+      for (std::size_t i = 0; i < g.contacts.size(); ++i)
+        if (g.contacts[i].p_OC.z() < -0.01 && g.approach[i].dot(g.contacts[i].nhat_C) > -0.99) ++tilted_below;
+  EXPECT_GT(tilted_below, 0);
 }
 
 }  // namespace
