@@ -6,6 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/temp_dir.h"
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -21,20 +23,9 @@ using geometry::MeshLoadOptions;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
-class TempDir {
- public:
-  TempDir() : path_(std::filesystem::temp_directory_path() / ("isolated_import_test_" + std::to_string(::getpid()))) {
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() { std::filesystem::remove_all(path_); }
-  std::string Write(const std::string& name, const std::string& text) const {
-    const auto p = path_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-
- private:
-  std::filesystem::path path_;
+/// A directory for the test's files.
+struct TempDir : grasp::testing::TempDir {
+  TempDir() : grasp::testing::TempDir("isolated_import_test") {}
 };
 
 /// An OFF face whose vertex count is garbage: it fails one of assimp's own asserts, which
