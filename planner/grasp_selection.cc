@@ -136,8 +136,11 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
     block.clear();
     ++block_index;
   };
-  for (std::size_t begin = 0; begin < order.size() && out.grasps.size() < top_k; begin += kSelectionPool) {
-    const std::size_t end = std::min(order.size(), begin + kSelectionPool);
+  // At most kMaxPlaced candidates are placed, however few distinct grasps they give (an object
+  // whose candidates all lie within min_separation of each other).
+  const std::size_t limit = std::min(order.size(), static_cast<std::size_t>(kMaxPlaced));
+  for (std::size_t begin = 0; begin < limit && out.grasps.size() < top_k; begin += kSelectionPool) {
+    const std::size_t end = std::min(limit, begin + kSelectionPool);
     std::vector<Placed> pool(end - begin);
 #pragma omp parallel for schedule(dynamic, 1)
     for (std::size_t k = begin; k < end; ++k)
@@ -153,7 +156,7 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
     // the sliding reach, so the placed values differ from the ranked ones: the block is
     // sorted by them once it is complete.
     const std::vector<std::size_t> kept = distinct_in_block();
-    if (kept.size() >= static_cast<std::size_t>(kSelectionBlock) || end == order.size()) close_block(kept);
+    if (kept.size() >= static_cast<std::size_t>(kSelectionBlock) || end == limit) close_block(kept);
   }
   // The full analysis of the chosen ones only (the force-range scan is the costly part).
   // The contacts were validated above, so nothing should throw here; should anything, it

@@ -30,6 +30,10 @@ double ContactSeparation(const std::vector<Eigen::Vector3d>& a, const std::vecto
 /// best first throughout.
 inline constexpr int kSelectionPool = 16;
 inline constexpr int kSelectionBlock = 10;
+/// At most this many ranked candidates are placed per list (a fixed point of the rank
+/// order, so the prefix property holds): an object whose candidates are all near-duplicates
+/// of a few would otherwise have every candidate placed.
+inline constexpr int kMaxPlaced = 1024;
 
 struct SelectionSettings {
   StiffnessModel model{StiffnessModel::kFrictionless};
