@@ -190,7 +190,10 @@ struct GraspPlanResult {
 };
 
 /// Plans grasps of `hand` on a prepared object. The object is only read, so one object may
-/// serve several hands, requests and tables, and concurrent calls.
+/// serve several hands, requests and tables. Thread-safe: host threads may call it at once,
+/// on one shared object or on their own; each call sets OpenMP's thread count
+/// (request.threads) for its own thread only, and the results equal those of the same calls
+/// made one after another (tests/planner/concurrent_plans_test.cc).
 /// @throws std::invalid_argument for an invalid hand or request (ValidateHand(),
 ///   ValidateRequest()). Expected outcomes (no grasp, no stable grasp, the time limit) are
 ///   in the result's status.
