@@ -198,7 +198,7 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
   }
   NoteObject(object, hand, &result.warnings);
   if (expired()) {
-    EndAtTimeLimit(request, object, "while preparing the mesh", &result);
+    EndAtTimeLimit(request, object, prepare_seconds ? "while preparing the mesh" : "before planning", &result);
     return finish();
   }
 
