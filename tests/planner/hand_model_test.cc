@@ -16,7 +16,7 @@ using ::testing::ThrowsMessage;
 TEST(HandModelTest, LinkAndSpacingDefaultsFollowTheTipRadius) {
   // Issue 11: the CLI rescaled them (2.5 r) and the library did not (0.022 m fixed), so the
   // same tip gave different hands. Now the hand's accessors are the one rule.
-  HandModel hand;
+  HandModel hand{};
   EXPECT_DOUBLE_EQ(hand.finger_link_radius(), 0.007);
   EXPECT_DOUBLE_EQ(hand.min_tip_spacing(), 0.022);
   hand.tip_radius = 0.008;
