@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # CI's smoke bench: grasp-bench on three meshes with a small budget and the baseline, checking
-# the output's shape and values (not times, which the shared machines make noisy).
+# the output's shape and values (not times, which the shared machines make noisy). With 1000
+# candidates the apple (convex) has grasps but none stable without friction: no_stable_grasp.
 # Usage: bench/grasp_bench_smoke.sh   (from the project root, after scripts/build.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +15,8 @@ build/apps/grasp-bench "$out/list.txt" --candidates 1000 --top 3 --baseline --qu
 columns=$(head -n 1 "$out/smoke.csv" | tr ',' '\n' | wc -l)
 jq -e --argjson columns "$columns" '
   .complete and (.rows | length) == 3 and ([.rows[] | keys | length] | unique) == [$columns]
-  and ([.rows[] | .status == "success" and .triangles > 10000 and .grasps == 3
+  and ([.rows[].status] == ["success", "no_stable_grasp", "success"])
+  and ([.rows[] | .triangles > 10000 and .grasps == 3
         and .equilibrium_kept == 1000 and .candidates_generated >= .equilibrium_kept
         and .stable_with_or_without_friction <= .equilibrium_kept
         and .sites_usable <= .sites_sampled and (.best_ranking_value | type) == "number"
