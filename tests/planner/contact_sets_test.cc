@@ -86,5 +86,60 @@ TEST(ContactSetsTest, InterleaveTakesFromEachListAndKeepsTheFirstOfADuplicate) {
   EXPECT_EQ(firsts, (std::vector<int>{0, 2, 6, 4}));
 }
 
+/// Sites on the two faces x = ±30 mm of a slab, with their outward normals: a1, b1 and a2,
+/// b2 antipodal pairs 40 mm apart, and m between b1 and b2.
+std::vector<ContactSite> SlabSites() {
+  std::vector<ContactSite> sites;
+  for (const Vector3d& p : {Vector3d(-0.03, -0.02, 0), Vector3d(0.03, -0.02, 0), Vector3d(-0.03, 0.02, 0),
+                            Vector3d(0.03, 0.02, 0), Vector3d(0.03, 0, 0)}) {
+    ContactSite s;
+    s.p_OC = p;
+    s.nhat_C = Vector3d(p.x() > 0 ? 1 : -1, 0, 0);
+    s.link_axis = s.nhat_C;
+    s.d1_C = Vector3d::UnitY();
+    sites.push_back(s);
+  }
+  return sites;
+}
+
+ContactSet Pair(int a, int b) {
+  ContactSet s;
+  s.site = {a, b, -1, -1, -1};
+  s.size = 2;
+  s.family = CandidateFamily::kAntipodal;
+  return s;
+}
+
+TEST(ContactSetsTest, TwoParallelPairsGiveTwoFingersAgainstOne) {
+  // (a1, b1) and (a2, b2) on parallel lines: a1 and a2 press against m, between b1 and b2.
+  const std::vector<ContactSite> sites = SlabSites();
+  ProposalOptions options;
+  options.fingers = 3;
+  const std::vector<ContactSet> sets = MergeParallelPairs(sites, {Pair(0, 1), Pair(2, 3)}, HandModel{}, 0.01, options);
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(sets[0].size, 3);
+  EXPECT_EQ(sets[0].site, (std::array<int, 5>{0, 2, 4, -1, -1}));
+  EXPECT_EQ(sets[0].family, CandidateFamily::kTwoAgainstOne);
+  // With no site near the midpoint of b1 and b2 (m moved 15 mm off it) there is none.
+  std::vector<ContactSite> far = sites;
+  far[4].p_OC.z() = 0.015;
+  EXPECT_TRUE(MergeParallelPairs(far, {Pair(0, 1), Pair(2, 3)}, HandModel{}, 0.01, options).empty());
+}
+
+TEST(ContactSetsTest, TwoBalancedPairsSumToFourFingers) {
+  const std::vector<ContactSite> sites = SlabSites();
+  ProposalOptions options;
+  options.fingers = 4;
+  const std::vector<ContactSet> pairs{Pair(0, 1), Pair(2, 3)};
+  const std::vector<ContactSet> sets = CombineSets(sites, pairs, pairs, HandModel{}, options);
+  ASSERT_EQ(sets.size(), 1u);  // the sum of a pair with itself shares sites: not a set
+  EXPECT_EQ(sets[0].site, (std::array<int, 5>{0, 1, 2, 3, -1}));
+  EXPECT_EQ(sets[0].family, CandidateFamily::kPairOfPairs);
+  // A hand too wide for the pairs' spacing (40 mm apart) gets none.
+  HandModel wide;
+  wide.min_spacing = 0.05;
+  EXPECT_TRUE(CombineSets(sites, pairs, pairs, wide, options).empty());
+}
+
 }  // namespace
 }  // namespace grasp::planner
