@@ -30,6 +30,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(ccd REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 find_package(assimp 5.2 REQUIRED)
+find_package(urdfdom REQUIRED)  # URDF hands (planner/articulated_hand.cc)
 
 add_subdirectory(stability)
 add_subdirectory(geometry)

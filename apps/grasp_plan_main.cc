@@ -162,12 +162,21 @@ int main(int argc, char** argv) {
                                                  : grasp::io::PlanToJson(result, info, hand, request).dump(2) + "\n";
     if (!scene_path.empty() && !run->abandoned) {
       std::vector<grasp::geometry::SceneFinger> fingers;
-      for (std::size_t g = 0; g < result.grasps.size(); ++g)
-        for (std::size_t i = 0; i < result.grasps[g].contacts.size(); ++i)
+      std::vector<grasp::geometry::SceneBody> bodies;
+      for (std::size_t g = 0; g < result.grasps.size(); ++g) {
+        const grasp::planner::PlannedGrasp& grasp = result.grasps[g];
+        if (grasp.hand_posture && hand.articulated) {  // the posed hand, link by link
+          for (grasp::planner::PosedLinkMesh& m : grasp::planner::PosedHandMeshes(*hand.articulated, *grasp.hand_posture))
+            bodies.push_back({std::move(m.mesh), m.link, static_cast<int>(g + 1)});
+          continue;
+        }
+        for (std::size_t i = 0; i < grasp.contacts.size(); ++i)
           // The link runs from the tip centre out of the object: against the approach.
-          fingers.push_back({result.grasps[g].fingertip_centers[i], -result.grasps[g].approach[i], hand.tip_radius,
-                             hand.finger_link_radius(), hand.link_length, static_cast<int>(g + 1)});
-      grasp::io::WriteFileAtomically(scene_path, grasp::geometry::ExportGraspScene(loaded.mesh, fingers, scene_format));
+          fingers.push_back({grasp.fingertip_centers[i], -grasp.approach[i], hand.tip_radius, hand.finger_link_radius(),
+                             hand.link_length, static_cast<int>(g + 1)});
+      }
+      grasp::io::WriteFileAtomically(scene_path,
+                                     grasp::geometry::ExportGraspScene(loaded.mesh, fingers, scene_format, bodies));
     }
     if (!output_path.empty()) {
       grasp::io::WriteFileAtomically(output_path, document);

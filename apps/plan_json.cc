@@ -1,11 +1,13 @@
 #include "apps/plan_json.h"
 
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 
 #include "apps/grasp_json.h"
 #include "apps/json_read.h"
+#include "planner/articulated_hand.h"
 
 namespace grasp::io {
 namespace {
@@ -18,6 +20,125 @@ json Finite(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 }  // namespace
 
+namespace {
+
+/// A joint name → value map of a hand file.
+std::vector<std::pair<std::string, double>> JointValues(const json& j, const std::string& source, const std::string& path) {
+  if (!j.is_object()) Fail(source, path, "expected an object of joint name: value, got " + TypeName(j));
+  std::vector<std::pair<std::string, double>> values;
+  for (const auto& item : j.items()) values.emplace_back(item.key(), ReadNumber(item.value(), source, path + "." + item.key()));
+  return values;
+}
+
+/// A URDF hand file (docs/hands.md): the URDF and what it does not say.
+planner::HandModel ParseUrdfHand(const json& j, const std::string& source, const planner::HandModel& defaults,
+                                 bool validate) {
+  CheckKeys(j, {"name", "comment", "urdf", "palm_link", "approach_axis", "fingers", "couplings", "preshape",
+                "pregrasp", "stiffness", "grip_force", "friction", "table"},
+            source, "");
+  auto text = [&](const json& o, const char* key, const std::string& path) {
+    const json& v = Require(o, key, source, path);
+    if (!v.is_string()) Fail(source, path.empty() ? key : path + "." + key, "expected a string, got " + TypeName(v));
+    return v.get<std::string>();
+  };
+  planner::UrdfHandSpec spec;
+  spec.name = source;
+  const std::filesystem::path base = std::filesystem::path(source).parent_path();
+  const std::string urdf = text(j, "urdf", "");
+  spec.urdf_path = std::filesystem::path(urdf).is_absolute() ? urdf : (base / urdf).string();
+  spec.palm_link = text(j, "palm_link", "");
+  spec.approach_axis = ReadVector<3>(Require(j, "approach_axis", source, ""), source, "approach_axis");
+  const json& fingers = Require(j, "fingers", source, "");
+  if (!fingers.is_array()) Fail(source, "fingers", "expected an array, got " + TypeName(fingers));
+  for (std::size_t i = 0; i < fingers.size(); ++i) {
+    const std::string path = "fingers[" + std::to_string(i) + "]";
+    const json& f = fingers[i];
+    if (!f.is_object()) Fail(source, path, "expected an object, got " + TypeName(f));
+    CheckKeys(f, {"name", "tip_link", "sphere", "pad", "joints"}, source, path);
+    planner::UrdfHandSpec::FingerSpec spec_f;
+    if (f.contains("name")) spec_f.name = text(f, "name", path);
+    spec_f.tip_link = text(f, "tip_link", path);
+    if (f.contains("sphere") == f.contains("pad")) Fail(source, path, "give exactly one of \"sphere\" and \"pad\"");
+    if (f.contains("sphere")) {
+      const json& g = f["sphere"];
+      if (!g.is_object()) Fail(source, path + ".sphere", "expected an object, got " + TypeName(g));
+      CheckKeys(g, {"center", "radius", "curvature"}, source, path + ".sphere");
+      spec_f.kind = planner::TipKind::kSphere;
+      spec_f.center = ReadVector<3>(Require(g, "center", source, path + ".sphere"), source, path + ".sphere.center");
+      spec_f.radius = ReadNumber(Require(g, "radius", source, path + ".sphere"), source, path + ".sphere.radius");
+      if (g.contains("curvature")) spec_f.curvature = ReadNumber(g["curvature"], source, path + ".sphere.curvature");
+    } else {
+      const json& g = f["pad"];
+      if (!g.is_object()) Fail(source, path + ".pad", "expected an object, got " + TypeName(g));
+      CheckKeys(g, {"center", "normal", "axis", "extent", "curvature", "proxy_radius"}, source, path + ".pad");
+      spec_f.kind = planner::TipKind::kPad;
+      spec_f.center = ReadVector<3>(Require(g, "center", source, path + ".pad"), source, path + ".pad.center");
+      spec_f.normal = ReadVector<3>(Require(g, "normal", source, path + ".pad"), source, path + ".pad.normal");
+      spec_f.axis = ReadVector<3>(Require(g, "axis", source, path + ".pad"), source, path + ".pad.axis");
+      spec_f.extent = ReadVector<2>(Require(g, "extent", source, path + ".pad"), source, path + ".pad.extent");
+      if (g.contains("curvature")) spec_f.curvature = ReadNumber(g["curvature"], source, path + ".pad.curvature");
+      if (g.contains("proxy_radius")) spec_f.radius = ReadNumber(g["proxy_radius"], source, path + ".pad.proxy_radius");
+    }
+    const json& joints = Require(f, "joints", source, path);
+    if (!joints.is_array()) Fail(source, path + ".joints", "expected an array of joint names, got " + TypeName(joints));
+    for (std::size_t k = 0; k < joints.size(); ++k) {
+      if (!joints[k].is_string()) Fail(source, path + ".joints[" + std::to_string(k) + "]", "expected a joint name");
+      spec_f.joints.push_back(joints[k].get<std::string>());
+    }
+    spec.fingers.push_back(std::move(spec_f));
+  }
+  if (j.contains("couplings")) {
+    const json& c = j["couplings"];
+    if (!c.is_array()) Fail(source, "couplings", "expected an array, got " + TypeName(c));
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const std::string path = "couplings[" + std::to_string(i) + "]";
+      if (!c[i].is_object()) Fail(source, path, "expected an object, got " + TypeName(c[i]));
+      CheckKeys(c[i], {"joint", "follows", "multiplier", "offset", "comment"}, source, path);
+      planner::UrdfHandSpec::Coupling k;
+      k.joint = text(c[i], "joint", path);
+      k.follows = text(c[i], "follows", path);
+      if (c[i].contains("multiplier")) k.multiplier = ReadNumber(c[i]["multiplier"], source, path + ".multiplier");
+      if (c[i].contains("offset")) k.offset = ReadNumber(c[i]["offset"], source, path + ".offset");
+      spec.couplings.push_back(k);
+    }
+  }
+  if (j.contains("preshape")) spec.preshape = JointValues(j["preshape"], source, "preshape");
+  if (j.contains("pregrasp")) {
+    const json& p = j["pregrasp"];
+    if (!p.is_object()) Fail(source, "pregrasp", "expected an object, got " + TypeName(p));
+    CheckKeys(p, {"retreat", "open"}, source, "pregrasp");
+    if (p.contains("retreat")) spec.retreat = ReadNumber(p["retreat"], source, "pregrasp.retreat");
+    if (p.contains("open")) spec.open = JointValues(p["open"], source, "pregrasp.open");
+  }
+  std::shared_ptr<const planner::ArticulatedHand> hand;
+  try {
+    hand = planner::LoadUrdfHand(spec);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(e.what());  // already names the file
+  }
+  // Stiffness, grip force, friction and table as in a fingertip hand file.
+  json rest = json::object();
+  for (const char* key : {"stiffness", "grip_force", "friction", "table"})
+    if (j.contains(key)) rest[key] = j[key];
+  const planner::HandModel fields = ParseHandJson(rest.dump(), source, defaults, /*validate=*/false);
+  planner::HandModel model;
+  try {
+    model = planner::UrdfHandModel(hand, fields);
+  } catch (const std::invalid_argument& e) {
+    Fail(source, "fingers", e.what());
+  }
+  if (validate) {
+    try {
+      planner::ValidateHand(model);
+    } catch (const std::invalid_argument& e) {
+      Fail(source, "", e.what());
+    }
+  }
+  return model;
+}
+
+}  // namespace
+
 planner::HandModel ParseHandJson(const std::string& text, const std::string& source,
                                  const planner::HandModel& defaults, bool validate) {
   json j;
@@ -27,6 +148,7 @@ planner::HandModel ParseHandJson(const std::string& text, const std::string& sou
     Fail(source, "", std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) Fail(source, "", "expected a JSON object at the top level, got " + TypeName(j));
+  if (j.contains("urdf")) return ParseUrdfHand(j, source, defaults, validate);
   CheckKeys(j, {"fingers", "tip_radius", "tip_curvature", "stiffness", "grip_force", "link_radius", "link_length",
                 "max_span", "min_spacing", "friction", "table", "name", "comment"},
             source, "");
@@ -81,8 +203,41 @@ planner::HandModel ParseHandJson(const std::string& text, const std::string& sou
   return hand;
 }
 
+json PoseToJson(const Eigen::Isometry3d& X) {
+  json rotation = json::array();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) rotation.push_back(X.linear()(r, c));
+  return {{"rotation", rotation}, {"translation", Vec(X.translation())}};
+}
+
+void HandPostureToJson(const planner::ArticulatedHand& hand, const planner::HandPosture& posture, json* o) {
+  auto joints = [&](const Eigen::VectorXd& values) {
+    json j = json::object();
+    for (std::size_t k = 0; k < hand.joints.size(); ++k)
+      if (hand.joints[k].moves()) j[hand.joints[k].name] = values[static_cast<Eigen::Index>(k)];
+    return j;
+  };
+  (*o)["hand_pose"] = PoseToJson(posture.X_OP);
+  (*o)["joint_positions"] = joints(posture.q);
+  (*o)["pregrasp_hand_pose"] = PoseToJson(posture.pregrasp_X_OP);
+  (*o)["pregrasp_joint_positions"] = joints(posture.pregrasp_q);
+  json links = json::array(), fingers = json::array();
+  for (int f : posture.finger) {
+    links.push_back(hand.links[hand.fingers[f].tip_link].name);
+    fingers.push_back(hand.fingers[f].name);
+  }
+  (*o)["finger_links"] = links;
+  (*o)["finger_names"] = fingers;
+  (*o)["joint_torques"] = joints(posture.joint_torques);
+}
+
 json HandToJson(const planner::HandModel& hand) {
   json j;
+  if (hand.articulated) {
+    j["urdf"] = hand.articulated->urdf_path;
+    j["hand_file"] = hand.articulated->name;
+    j["palm_link"] = hand.articulated->links[hand.articulated->palm_link].name;
+  }
   j["fingers"] = hand.fingers;
   j["tip_radius"] = hand.tip_radius;
   j["tip_curvature"] = hand.fingertip_curvature();
@@ -148,6 +303,7 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
       o["normal_forces"] = normal_forces;
       o["normal_tilt_deg"] = g.tilt_deg;
       o["site_indices"] = g.sites;
+      if (g.hand_posture && hand.articulated) HandPostureToJson(*hand.articulated, *g.hand_posture, &o);
       grasps.push_back(o);
     }
     return grasps;

@@ -10,7 +10,10 @@
 
 namespace grasp::io {
 
-/// Parses a hand file; strict as ParseGraspJson(). Fields absent keep `defaults`.
+/// Parses a hand file; strict as ParseGraspJson(). Fields absent keep `defaults`. A hand
+/// file with a `urdf` field is a real hand (docs/hands.md): its paths are relative to the
+/// folder of `source` (the hand file's path), and the HandModel returned plans with it
+/// (planner::UrdfHandModel()).
 /// @param validate  false leaves ValidateHand() to the caller (who may change fields first).
 /// @throws std::invalid_argument naming the file and field; with `validate`, also for an
 ///   invalid hand.
@@ -18,6 +21,14 @@ planner::HandModel ParseHandJson(const std::string& text, const std::string& sou
                                  const planner::HandModel& defaults = {}, bool validate = true);
 
 nlohmann::json HandToJson(const planner::HandModel& hand);
+
+/// {"rotation": 3×3 row-major, "translation": [x, y, z]}.
+nlohmann::json PoseToJson(const Eigen::Isometry3d& X);
+
+/// A posed hand's fields of a grasp (docs/hands.md): hand_pose, joint_positions (every
+/// moving joint, mimic and coupled ones included), the pre-grasp's, finger_links,
+/// finger_names, joint_torques.
+void HandPostureToJson(const planner::ArticulatedHand& hand, const planner::HandPosture& posture, nlohmann::json* o);
 
 /// What the plan was run on, for the output's `mesh` object.
 struct PlannedMeshInfo {

@@ -45,6 +45,18 @@ void AddPlanOptions(CLI::App& app, PlanOptions& o) {
 planner::HandModel MakeHand(const PlanOptions& o) {
   planner::HandModel hand;
   if (!o.hand_path.empty()) hand = ParseHandJson(ReadTextFile(o.hand_path), o.hand_path, hand, /*validate=*/false);
+  if (hand.articulated) {
+    // The real hand's geometry comes from its URDF and hand file.
+    const std::pair<bool, const char*> fixed[] = {{o.fingers.has_value(), "--fingers"},
+                                                  {o.tip_radius.has_value(), "--tip-radius"},
+                                                  {o.link_radius.has_value(), "--link-radius"},
+                                                  {o.link_length.has_value(), "--link-length"},
+                                                  {o.span.has_value(), "--span"}};
+    for (const auto& [given, flag] : fixed)
+      if (given)
+        throw std::invalid_argument(o.hand_path + ": " + flag +
+                                    " does not apply to a URDF hand (its fingers come from the URDF and the hand file)");
+  }
   if (o.fingers) hand.fingers = *o.fingers;
   if (o.tip_radius) hand.tip_radius = *o.tip_radius;
   if (!o.stiffness.empty()) {

@@ -9,6 +9,7 @@ add_library(grasp_geometry
   surface_sampling.cc
   mesh_subdivision.cc
   scene_export.cc
+  collision_shape.cc
   clearance.cc)
 add_library(grasp::geometry ALIAS grasp_geometry)
 target_include_directories(grasp_geometry PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/grasp_planner> $<INSTALL_INTERFACE:include>)

@@ -1,7 +1,10 @@
 #include "geometry/clearance.h"
 
+#include "geometry/collision_shape_impl.h"
+
 #include <fcl/fcl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -84,6 +87,17 @@ bool ClearanceChecker::LinkHits(const Eigen::Vector3d& c_O, const Eigen::Vector3
   return Collide(capsule, *fcl_->object);
 }
 
+std::vector<Eigen::Vector3d> ClearanceChecker::BodyContacts(const CollisionShape& body, const Eigen::Isometry3d& X_OS,
+                                                              int max_contacts) const {
+  const fcl::CollisionObjectd shape(body.impl().fcl, fcl::Transform3d(X_OS.matrix()));
+  fcl::CollisionRequestd request(static_cast<std::size_t>(std::max(1, max_contacts)), /*enable_contact=*/true);
+  fcl::CollisionResultd result;
+  fcl::collide(&shape, fcl_->object.get(), request, result);
+  std::vector<Eigen::Vector3d> points;
+  for (std::size_t i = 0; i < result.numContacts(); ++i) points.push_back(result.getContact(i).pos);
+  return points;
+}
+
 struct SupportPlane::Fcl {
   std::unique_ptr<fcl::CollisionObjectd> table;
 };
@@ -108,6 +122,10 @@ bool SupportPlane::SphereHits(const Eigen::Vector3d& centre, double radius) cons
 bool SupportPlane::CapsuleHits(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) const {
   return Collide(fcl::CollisionObjectd(std::make_shared<fcl::Capsuled>(radius, (b - a).norm()), CapsulePose(a, b)),
                  *fcl_->table);
+}
+
+bool SupportPlane::BodyHits(const CollisionShape& body, const Eigen::Isometry3d& X_OS) const {
+  return Collide(fcl::CollisionObjectd(body.impl().fcl, fcl::Transform3d(X_OS.matrix())), *fcl_->table);
 }
 
 }  // namespace grasp::geometry

@@ -4,8 +4,11 @@
 /// (sphere), the finger link (capsule) and an optional table (half-space).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <memory>
+#include <vector>
 
+#include "geometry/collision_shape.h"
 #include "geometry/triangle_mesh.h"
 
 namespace grasp::geometry {
@@ -41,6 +44,11 @@ class ClearanceChecker {
   /// its own fingertip once FingertipPenetrates() is false.
   bool LinkHits(const Eigen::Vector3d& c_O, const Eigen::Vector3d& approach, double radius, double length) const;
 
+  /// Where a posed body (a hand link, X_OS its frame's pose in O) touches or cuts the object:
+  /// up to max_contacts (> 0) points of contact (m, in O), none when they are apart.
+  std::vector<Eigen::Vector3d> BodyContacts(const CollisionShape& body, const Eigen::Isometry3d& X_OS,
+                                            int max_contacts) const;
+
  private:
   struct Fcl;
   std::unique_ptr<Fcl> fcl_;
@@ -58,6 +66,8 @@ class SupportPlane {
   bool SphereHits(const Eigen::Vector3d& centre, double radius) const;
   /// Does a capsule (axis from a to b, radius m) reach into the table?
   bool CapsuleHits(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) const;
+  /// Does a posed body (X_OS its frame's pose in O) reach into the table?
+  bool BodyHits(const CollisionShape& body, const Eigen::Isometry3d& X_OS) const;
 
  private:
   struct Fcl;

@@ -1,6 +1,7 @@
 #include "geometry/mesh_loader.h"
 
 #include <assimp/Importer.hpp>
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -96,6 +97,7 @@ LoadedMesh SoupToMesh(const Soup& soup, const std::string& name) {
 Soup Import(const std::string& name, const MeshLoadOptions& options,
             const std::function<const aiScene*(Assimp::Importer&)>& read) {
   Assimp::Importer importer;
+  if (options.collada_file_axes) importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   return SceneToSoup(read(importer), importer, name, options);
 }
 

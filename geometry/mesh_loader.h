@@ -25,6 +25,9 @@ LengthUnit ParseLengthUnit(const std::string& name);
 struct MeshLoadOptions {
   /// Multiplies every coordinate of the file to give metres (MetresPer() of its unit).
   double scale_to_m{1.0};
+  /// Keep a COLLADA file's coordinates as written instead of turning its declared up axis
+  /// to +y (assimp's default): what URDF tools expect of a link's mesh.
+  bool collada_file_axes{false};
 };
 
 /// What loading did to the file's geometry; everything here is about the input, not errors.

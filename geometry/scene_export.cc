@@ -77,7 +77,7 @@ TriangleMesh Placed(TriangleMesh m, const Eigen::Vector3d& origin, const Eigen::
 }  // namespace
 
 std::string ExportGraspScene(const TriangleMesh& object, const std::vector<SceneFinger>& fingers,
-                             const std::string& format_id) {
+                             const std::string& format_id, const std::vector<SceneBody>& bodies) {
   Assimp::Exporter exporter;
   bool known = false;
   for (std::size_t i = 0; i < exporter.GetExportFormatCount(); ++i)
@@ -99,11 +99,16 @@ std::string ExportGraspScene(const TriangleMesh& object, const std::vector<Scene
     }
   }
 
+  for (const SceneBody& b : bodies) {
+    by_grasp[b.grasp].push_back(static_cast<unsigned>(meshes.size()));
+    meshes.push_back(ToAiMesh(b.mesh, "grasp" + std::to_string(b.grasp) + "_" + b.name, 3));
+  }
+
   // The scene owns everything from here on and frees it in its destructor.
   auto scene = std::make_unique<aiScene>();
-  scene->mNumMaterials = 3;
-  scene->mMaterials = new aiMaterial*[3]{MakeMaterial("object", 0.8f, 0.8f, 0.75f), MakeMaterial("fingertip", 0.85f, 0.2f, 0.15f),
-                                         MakeMaterial("link", 0.2f, 0.35f, 0.8f)};
+  scene->mNumMaterials = 4;
+  scene->mMaterials = new aiMaterial*[4]{MakeMaterial("object", 0.8f, 0.8f, 0.75f), MakeMaterial("fingertip", 0.85f, 0.2f, 0.15f),
+                                         MakeMaterial("link", 0.2f, 0.35f, 0.8f), MakeMaterial("hand", 0.55f, 0.6f, 0.7f)};
   scene->mNumMeshes = static_cast<unsigned>(meshes.size());
   scene->mMeshes = new aiMesh*[meshes.size()];
   for (std::size_t i = 0; i < meshes.size(); ++i) scene->mMeshes[i] = meshes[i];

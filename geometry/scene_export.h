@@ -19,13 +19,21 @@ struct SceneFinger {
   int grasp{0};  ///< which grasp it belongs to (names the node "grasp<k>").
 };
 
+/// A posed rigid body of a grasp (a hand link), its triangles already in O (m).
+struct SceneBody {
+  TriangleMesh mesh;
+  std::string name;  ///< names its mesh "grasp<k>_<name>".
+  int grasp{0};
+};
+
 /// The scene as the bytes of a file in `format_id`, an assimp exporter id ("glb2" for
 /// binary glTF 2, "gltf2", "obj", "ply", "stl", ...). The object is node "object"; each
 /// grasp's fingers are node "grasp<k>" with meshes "grasp<k>_tip<i>" and
-/// "grasp<k>_link<i>"; materials colour them.
+/// "grasp<k>_link<i>", and the bodies of that grasp "grasp<k>_<name>"; materials colour
+/// them.
 /// @throws std::invalid_argument for an unknown format id; std::runtime_error when
 ///   assimp fails, with its message.
 std::string ExportGraspScene(const TriangleMesh& object, const std::vector<SceneFinger>& fingers,
-                             const std::string& format_id);
+                             const std::string& format_id, const std::vector<SceneBody>& bodies = {});
 
 }  // namespace grasp::geometry

@@ -23,6 +23,7 @@
 #include "geometry/mesh_validation.h"
 #include "geometry/triangle_mesh.h"
 #include "planner/hand_model.h"
+#include "planner/hand_posing.h"
 #include "planner/object_model.h"
 #include "planner/rejection.h"
 #include "stability/grasp_analysis.h"
@@ -114,6 +115,9 @@ struct PlannedGrasp {
   /// (stability::CalcFerrariCanny(), 4-sided friction pyramids, torques over L).
   std::optional<double> ferrari_canny;
   stability::GraspAnalysis analysis;  ///< the full analysis about the reference point.
+  /// With a real hand (HandModel::articulated): the palm pose, joint angles, pre-grasp and
+  /// joint torques that execute the grasp; fingertip_centers are then its forward kinematics.
+  std::optional<HandPosture> hand_posture;
 };
 
 /// Counts and times of one run.

@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "planner/hand_posing.h"
 #include "stability/grasp_quality.h"
 
 namespace grasp::planner::internal {
@@ -46,10 +47,11 @@ struct Placed {
   std::optional<CandidateRejection> rejection;
   Placement placement;
   RankValue rank;
+  std::optional<HandPosture> posture;  ///< with a real hand
 };
 
 Placed PlaceExactly(const ContactSet& set, const PlacementContext& ctx, const ObjectModel& object,
-                    const SelectionSettings& settings) {
+                    const SelectionSettings& settings, const geometry::SupportPlane* table) {
   Placed p;
   if (settings.model == StiffnessModel::kFrictional) {
     // The sites lie on the mesh with their own normals: nothing to polish.
@@ -67,6 +69,16 @@ Placed PlaceExactly(const ContactSet& set, const PlacementContext& ctx, const Ob
   } catch (const std::invalid_argument&) {
     p.rejection = CandidateRejection::kFinalInvalidForModel;
     return p;
+  }
+  if (ctx.hand.articulated) {
+    const PosingContext posing{*ctx.hand.articulated, object.clearance(), table, ctx.p_ref};
+    HandPosture posture;
+    p.rejection = PoseHand(p.placement.contacts, posing, &posture);
+    if (p.rejection) return p;
+    // The fingertips where forward kinematics puts them (a pad's face centre, not the
+    // proxy sphere's centre).
+    p.placement.centres = posture.fingertip_centres;
+    p.posture = std::move(posture);
   }
   p.rank = Rank(p.placement.contacts, ctx, settings.model);
   return p;
@@ -129,6 +141,7 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
       g.family = set.family;
       g.selection_block = block_index;
       g.ranking_value = p.rank.value;
+      g.hand_posture = p.posture;
     }
     // Near-duplicates: the block's placed candidates not kept (those past top_k excepted).
     out.rejected[static_cast<int>(CandidateRejection::kNearDuplicate)] +=
@@ -139,12 +152,14 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
   // At most kMaxPlaced candidates are placed, however few distinct grasps they give (an object
   // whose candidates all lie within min_separation of each other).
   const std::size_t limit = std::min(order.size(), static_cast<std::size_t>(kMaxPlaced));
+  std::optional<geometry::SupportPlane> table;
+  if (ctx.hand.table) table.emplace(ctx.hand.table->nhat, ctx.hand.table->offset);
   for (std::size_t begin = 0; begin < limit && out.grasps.size() < top_k; begin += kSelectionPool) {
     const std::size_t end = std::min(limit, begin + kSelectionPool);
     std::vector<Placed> pool(end - begin);
 #pragma omp parallel for schedule(dynamic, 1)
     for (std::size_t k = begin; k < end; ++k)
-      pool[k - begin] = PlaceExactly(ranked.accepted[order[k]], ctx, object, settings);
+      pool[k - begin] = PlaceExactly(ranked.accepted[order[k]], ctx, object, settings, table ? &*table : nullptr);
     for (std::size_t i = 0; i < pool.size(); ++i) {
       if (pool[i].rejection) {
         ++out.rejected[static_cast<int>(*pool[i].rejection)];

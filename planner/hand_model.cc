@@ -1,5 +1,7 @@
 #include "planner/hand_model.h"
 
+#include "planner/articulated_hand.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -56,6 +58,11 @@ void ValidateHand(const HandModel& hand) {
   }
   if (hand.friction && (!std::isfinite(*hand.friction) || *hand.friction < 0))
     Fail("friction", *hand.friction, "must be a finite number ≥ 0");
+  if (hand.articulated && hand.fingers != static_cast<int>(hand.articulated->fingers.size())) {
+    std::ostringstream rule;
+    rule << "must equal the articulated hand's " << hand.articulated->fingers.size() << " fingers";
+    Fail("fingers", hand.fingers, rule.str());
+  }
   if (hand.table) {
     const double norm = hand.table->nhat.norm();
     if (!hand.table->nhat.allFinite() || std::abs(norm - 1) > 1e-6)

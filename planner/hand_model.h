@@ -5,9 +5,12 @@
 /// force; and its limits (span, spacing, an optional table).
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 
 namespace grasp::planner {
+
+class ArticulatedHand;
 
 /// An optional table the hand must stay above: the half-space nhat · x ≤ offset is solid
 /// (nhat unit, pointing up, in O; offset m).
@@ -60,6 +63,11 @@ struct HandModel {
   /// the Ferrari–Canny ε of every grasp.
   std::optional<double> friction;
   std::optional<TablePlane> table;
+  /// A real hand (articulated_hand.h, from a URDF hand file): each grasp is then reached by
+  /// posing it (palm pose and joint angles, whole-hand collision, pre-grasp, joint torques;
+  /// hand_posing.h). The fields above describe its fingertips to the contact search
+  /// (fingers, tip radius and curvature, the span it reaches); UrdfHandModel() sets them.
+  std::shared_ptr<const ArticulatedHand> articulated;
 
   /// κ_f: tip_curvature, or 1 / tip_radius.
   double fingertip_curvature() const { return tip_curvature ? *tip_curvature : 1.0 / tip_radius; }

@@ -17,6 +17,12 @@ const char* ToString(CandidateRejection reason) {
     case CandidateRejection::kFinalBelowTable: return "final_below_table";
     case CandidateRejection::kFinalOutsideFrictionCones: return "final_outside_friction_cones";
     case CandidateRejection::kFinalInvalidForModel: return "final_contacts_invalid_for_the_model";
+    case CandidateRejection::kHandUnreachable: return "hand_unreachable";
+    case CandidateRejection::kHandSelfCollision: return "hand_self_collision";
+    case CandidateRejection::kHandBelowTable: return "hand_below_table";
+    case CandidateRejection::kHandHitsObject: return "hand_hits_object";
+    case CandidateRejection::kHandEffortLimit: return "hand_effort_limit";
+    case CandidateRejection::kHandPregraspBlocked: return "hand_pregrasp_blocked";
     case CandidateRejection::kNearDuplicate: return "near_duplicate";
   }
   return "unknown";

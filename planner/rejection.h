@@ -27,15 +27,24 @@ enum class CandidateRejection {
   kFinalBelowTable,           ///< a placed tip or link reaches into the table.
   kFinalOutsideFrictionCones, ///< placed, the forces leave the friction cones.
   kFinalInvalidForModel,      ///< the placed contacts are not valid input for the stiffness model.
+  // Posing a real hand (HandModel::articulated; hand_posing.h), in the order checked:
+  kHandUnreachable,      ///< no palm pose and joint angles within the limits put every fingertip on its contact.
+  kHandSelfCollision,    ///< reached, but two links of the hand intersect.
+  kHandBelowTable,       ///< reached, but a link reaches into the table.
+  kHandHitsObject,       ///< reached, but a link other than a fingertip at its contact hits the object.
+  kHandEffortLimit,      ///< reached, but a joint needs more than its effort limit to hold the forces.
+  kHandPregraspBlocked,  ///< reached, but the pre-grasp or the approach from it collides.
   kNearDuplicate,  ///< every contact within min_separation of a better reported grasp's (best matching).
 };
-inline constexpr int kCandidateRejectionCount = 14;
+inline constexpr int kCandidateRejectionCount = 20;
 
 /// "no_equilibrium_within_tilt", "outside_friction_cones", "hand_span_exceeded",
 /// "fingertips_too_close", "fingers_collide", "final_no_equilibrium_on_mesh",
 /// "final_contact_near_crease", "final_concavity_tighter_than_fingertip",
 /// "final_fingertip_penetrates", "final_link_hits_object", "final_below_table",
-/// "final_outside_friction_cones", "final_contacts_invalid_for_the_model", "near_duplicate".
+/// "final_outside_friction_cones", "final_contacts_invalid_for_the_model",
+/// "hand_unreachable", "hand_self_collision", "hand_below_table", "hand_hits_object",
+/// "hand_effort_limit", "hand_pregrasp_blocked", "near_duplicate".
 const char* ToString(CandidateRejection reason);
 
 /// Counts indexed by CandidateRejection.

@@ -8,6 +8,8 @@ packages=(
   libeigen3-dev          # Eigen 3.4: linear algebra (stability, geometry)
   libfcl-dev libccd-dev  # FCL 0.7 + libccd: collision checks (geometry, planner)
   libassimp-dev          # assimp 5.2: mesh import (geometry)
+  liburdfdom-dev         # urdfdom 3.0: URDF hands (planner/articulated_hand.cc)
+  libtinyxml2-dev        # tinyxml2: the tests' own URDF walk (tests/planner/urdf_hand_test.cc)
   nlohmann-json3-dev     # JSON input and output (apps)
   libcli11-dev           # command-line flags (apps)
   libgtest-dev libgmock-dev  # GoogleTest (tests)

@@ -67,6 +67,13 @@ foreach(stage hand_model force_balance surface_refinement contact_sets contact_s
               object_model concurrent_plans)
   grasp_add_planner_test(${stage}_test planner/${stage}_test.cc)
 endforeach()
+# Real hands: re-checked with the test's own URDF walk (tinyxml2) and FCL on the posed meshes.
+find_package(tinyxml2 REQUIRED)
+add_executable(urdf_hand_test planner/urdf_hand_test.cc)
+target_link_libraries(urdf_hand_test PRIVATE grasp::tools tinyxml2::tinyxml2 fcl ccd GTest::gtest_main)
+target_compile_definitions(urdf_hand_test PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
+                                                  GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(urdf_hand_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 add_test(NAME grasp_plan_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_plan_cli_test.sh
                  $<TARGET_FILE:grasp-plan> $<TARGET_FILE:grasp-stability> ${PROJECT_SOURCE_DIR}

@@ -1,0 +1,464 @@
+#include "planner/hand_posing.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace grasp::planner::internal {
+namespace {
+
+/// The skew matrix [a]× (a × b = [a]× b).
+Eigen::Matrix3d Skew(const Eigen::Vector3d& a) {
+  Eigen::Matrix3d S;
+  S << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+  return S;
+}
+
+/// A unit vector perpendicular to n.
+Eigen::Vector3d AnyPerpendicular(const Eigen::Vector3d& n) {
+  const Eigen::Vector3d t = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  return n.cross(t).normalized();
+}
+
+/// Length that weighs a pad's normal error (rad) against its position errors (m).
+constexpr double kAngleWeight = 0.02;
+/// A pad's contact may lie this fraction of its half extent from the pad's centre before
+/// the reach pulls it back.
+constexpr double kPadUsableFraction = 0.8;
+constexpr int kMaxIterations = 80;
+
+/// One reach problem: the hand, the contacts, and which finger takes each.
+class Reach {
+ public:
+  Reach(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts, const std::vector<int>& finger)
+      : hand_(hand), contacts_(contacts), finger_(finger) {
+    for (int f : finger_) rows_ += hand.fingers[f].kind == TipKind::kSphere ? 3 : 5;
+    cols_ = 6 + hand.num_variables();
+  }
+
+  /// The residual r (m) at (X_OB, x), and with J its Jacobian over (ω, v, x): the palm
+  /// perturbed as X_OB ← (Rot(ω) about X_OB's origin, then + v) X_OB.
+  void Evaluate(const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& x, Eigen::VectorXd* r,
+                Eigen::MatrixXd* J) const {
+    hand_.LinkPoses(x, &X_BL_);
+    r->setZero(rows_);
+    if (J) J->setZero(rows_, cols_);
+    const Eigen::Matrix3d R_OB = X_OB.linear();
+    const Eigen::Vector3d c = X_OB.translation();
+    int row = 0;
+    for (std::size_t i = 0; i < contacts_.size(); ++i) {
+      const Finger& f = hand_.fingers[finger_[i]];
+      const stability::Contact& k = contacts_[i];
+      const Eigen::Isometry3d& X_BL = X_BL_[f.tip_link];
+      const Eigen::Vector3d p_B = X_BL * f.p_LT;
+      const Eigen::Vector3d p = X_OB * p_B;
+      // d(point)/d(variables) and d(direction)/d(variables) through the finger's joints.
+      auto joint_columns = [&](const Eigen::Vector3d& point_B, const Eigen::Vector3d* dir_B, Eigen::MatrixXd* Jp,
+                               Eigen::MatrixXd* Jd) {
+        for (int j : f.joints) {
+          const HandJoint& joint = hand_.joints[j];
+          if (joint.variable < 0) continue;
+          const Eigen::Isometry3d& X_BC = X_BL_[joint.child];
+          const Eigen::Vector3d a = X_BC.linear() * joint.axis;
+          if (joint.type == JointType::kPrismatic) {
+            Jp->col(joint.variable) += joint.multiplier * (R_OB * a);
+          } else {
+            Jp->col(joint.variable) += joint.multiplier * (R_OB * a.cross(point_B - X_BC.translation()));
+            if (dir_B) Jd->col(joint.variable) += joint.multiplier * (R_OB * a.cross(*dir_B));
+          }
+        }
+      };
+      if (f.kind == TipKind::kSphere) {
+        r->segment<3>(row) = p - (k.p_OC + f.radius * k.nhat_C);
+        if (J) {
+          J->block<3, 3>(row, 0) = -Skew(p - c);
+          J->block<3, 3>(row, 3).setIdentity();
+          Eigen::MatrixXd Jx = Eigen::MatrixXd::Zero(3, hand_.num_variables());
+          joint_columns(p_B, nullptr, &Jx, nullptr);
+          J->block(row, 6, 3, hand_.num_variables()) = Jx;
+        }
+        row += 3;
+        continue;
+      }
+      // A pad: its plane through the contact, its normal against the object's, the contact
+      // on the pad.
+      const Eigen::Matrix3d R_BL = X_BL.linear();
+      const Eigen::Vector3d m_B = R_BL * f.n_L, u_B = R_BL * f.u_L, w_B = m_B.cross(u_B);
+      const Eigen::Vector3d m = R_OB * m_B, u = R_OB * u_B, w = R_OB * w_B;
+      const Eigen::Vector3d t1 = AnyPerpendicular(k.nhat_C), t2 = k.nhat_C.cross(t1);
+      const Eigen::Vector3d e = k.p_OC - p;  // from the pad centre to the contact
+      const double eu = u.dot(e), ew = w.dot(e);
+      const double hu = kPadUsableFraction * f.half_extent[0], hw = kPadUsableFraction * f.half_extent[1];
+      auto hinge = [](double value, double half) {
+        return value > half ? value - half : value < -half ? value + half : 0.0;
+      };
+      (*r)[row] = m.dot(p - k.p_OC);
+      (*r)[row + 1] = kAngleWeight * m.dot(t1);
+      (*r)[row + 2] = kAngleWeight * m.dot(t2);
+      (*r)[row + 3] = hinge(eu, hu);
+      (*r)[row + 4] = hinge(ew, hw);
+      if (J) {
+        const int n = hand_.num_variables();
+        // Palm: dp = ω × (p - c) + v, d(dir) = ω × dir.
+        Eigen::MatrixXd Jp = Eigen::MatrixXd::Zero(3, cols_), Jm = Eigen::MatrixXd::Zero(3, cols_),
+                        Ju = Eigen::MatrixXd::Zero(3, cols_), Jw = Eigen::MatrixXd::Zero(3, cols_);
+        Jp.block<3, 3>(0, 0) = -Skew(p - c);
+        Jp.block<3, 3>(0, 3).setIdentity();
+        Jm.block<3, 3>(0, 0) = -Skew(m);
+        Ju.block<3, 3>(0, 0) = -Skew(u);
+        Jw.block<3, 3>(0, 0) = -Skew(w);
+        Eigen::MatrixXd Jpx = Eigen::MatrixXd::Zero(3, n), Jmx = Eigen::MatrixXd::Zero(3, n),
+                        Jux = Eigen::MatrixXd::Zero(3, n), Jwx = Eigen::MatrixXd::Zero(3, n), unused(3, n);
+        joint_columns(p_B, &m_B, &Jpx, &Jmx);
+        unused.setZero();
+        joint_columns(p_B, &u_B, &unused, &Jux);
+        unused.setZero();
+        joint_columns(p_B, &w_B, &unused, &Jwx);
+        Jp.rightCols(n) = Jpx;
+        Jm.rightCols(n) = Jmx;
+        Ju.rightCols(n) = Jux;
+        Jw.rightCols(n) = Jwx;
+        J->row(row) = (p - k.p_OC).transpose() * Jm + m.transpose() * Jp;
+        J->row(row + 1) = kAngleWeight * t1.transpose() * Jm;
+        J->row(row + 2) = kAngleWeight * t2.transpose() * Jm;
+        if ((*r)[row + 3] != 0) J->row(row + 3) = e.transpose() * Ju - u.transpose() * Jp;
+        if ((*r)[row + 4] != 0) J->row(row + 4) = e.transpose() * Jw - w.transpose() * Jp;
+      }
+      row += 5;
+    }
+  }
+
+  /// Projected Levenberg–Marquardt from (X_OB, x); true when every residual is within the
+  /// tolerances (and each pad faces its contact).
+  bool Solve(Eigen::Isometry3d* X_OB, Eigen::VectorXd* x) const {
+    Eigen::VectorXd r, r_try;
+    Eigen::MatrixXd J;
+    *x = hand_.Clamp(*x);
+    Evaluate(*X_OB, *x, &r, &J);
+    double cost = r.squaredNorm();
+    double lambda = 1e-3;
+    for (int it = 0; it < kMaxIterations && !Converged(r); ++it) {
+      const Eigen::MatrixXd A = J.transpose() * J;
+      const Eigen::VectorXd g = J.transpose() * r;
+      Eigen::MatrixXd M = A;
+      M.diagonal() += lambda * A.diagonal() + Eigen::VectorXd::Constant(cols_, 1e-9);
+      const Eigen::VectorXd delta = M.ldlt().solve(-g);
+      if (!delta.allFinite()) return false;
+      Eigen::Isometry3d X_try = *X_OB;
+      const Eigen::Vector3d omega = delta.head<3>();
+      if (omega.norm() > 0) X_try.linear() = Eigen::AngleAxisd(omega.norm(), omega.normalized()) * X_OB->linear();
+      X_try.translation() += delta.segment<3>(3);
+      const Eigen::VectorXd x_try = hand_.Clamp(*x + delta.tail(hand_.num_variables()));
+      Evaluate(X_try, x_try, &r_try, nullptr);
+      const double cost_try = r_try.squaredNorm();
+      if (cost_try < cost) {
+        *X_OB = X_try;
+        *x = x_try;
+        cost = cost_try;
+        lambda = std::max(1e-9, lambda * 0.3);
+        Evaluate(*X_OB, *x, &r, &J);
+      } else {
+        lambda *= 5;
+        if (lambda > 1e8) break;
+      }
+    }
+    if (!Converged(r) && !Acceptable(r)) return false;
+    // A pad must face its contact, not turn its back to it.
+    hand_.LinkPoses(*x, &X_BL_);
+    for (std::size_t i = 0; i < contacts_.size(); ++i) {
+      const Finger& f = hand_.fingers[finger_[i]];
+      if (f.kind != TipKind::kPad) continue;
+      const Eigen::Vector3d m = X_OB->linear() * X_BL_[f.tip_link].linear() * f.n_L;
+      if (m.dot(contacts_[i].nhat_C) > -std::cos(kPadMaxTilt)) return false;
+    }
+    return true;
+  }
+
+ private:
+  /// Every fingertip on its target, but a pad whose normal could not be made exactly
+  /// opposite the contact's (two pads on normals that are not quite parallel): accepted up
+  /// to kPadMaxTilt.
+  bool Acceptable(const Eigen::VectorXd& r) const {
+    int row = 0;
+    for (std::size_t i = 0; i < contacts_.size(); ++i) {
+      if (hand_.fingers[finger_[i]].kind == TipKind::kSphere) {
+        if (r.segment<3>(row).norm() > kReachTolerance) return false;
+        row += 3;
+      } else {
+        if (std::abs(r[row]) > kReachTolerance || r.segment<2>(row + 1).norm() > kAngleWeight * std::sin(kPadMaxTilt) ||
+            r.segment<2>(row + 3).norm() > kReachTolerance)
+          return false;
+        row += 5;
+      }
+    }
+    return true;
+  }
+
+  bool Converged(const Eigen::VectorXd& r) const {
+    int row = 0;
+    for (std::size_t i = 0; i < contacts_.size(); ++i) {
+      if (hand_.fingers[finger_[i]].kind == TipKind::kSphere) {
+        if (r.segment<3>(row).norm() > kReachTolerance) return false;
+        row += 3;
+      } else {
+        if (std::abs(r[row]) > kReachTolerance || r.segment<2>(row + 1).norm() > kAngleWeight * kPadAngleTolerance ||
+            r.segment<2>(row + 3).norm() > kReachTolerance)
+          return false;
+        row += 5;
+      }
+    }
+    return true;
+  }
+
+  const ArticulatedHand& hand_;
+  const std::vector<stability::Contact>& contacts_;
+  const std::vector<int>& finger_;
+  int rows_{0}, cols_{0};
+  mutable std::vector<Eigen::Isometry3d> X_BL_;
+};
+
+/// A fingertip's target point: a sphere's centre, or a pad's contact.
+Eigen::Vector3d Target(const Finger& f, const stability::Contact& c) {
+  return f.kind == TipKind::kSphere ? Eigen::Vector3d(c.p_OC + f.radius * c.nhat_C) : c.p_OC;
+}
+
+struct Start {
+  Eigen::Isometry3d X_OB;
+  std::vector<int> finger;
+  double cost;
+};
+
+/// Starts for the reach: palm directions d (the palm sits on the +d side of the contacts
+/// and approaches along -d), rolls about d, and for each the assignment of fingers to
+/// contacts that puts the preshape's tips closest to their targets. Best first.
+std::vector<Start> Starts(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts,
+                          const Eigen::Vector3d& p_ref) {
+  const int n = static_cast<int>(contacts.size());
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& c : contacts) centroid += c.p_OC;
+  centroid /= n;
+  std::vector<Eigen::Vector3d> directions;
+  Eigen::Vector3d away = centroid - p_ref;
+  if (n == 2) {
+    const Eigen::Vector3d e = (contacts[1].p_OC - contacts[0].p_OC).normalized();
+    away -= away.dot(e) * e;
+    const Eigen::Vector3d d0 = away.norm() > 1e-6 ? Eigen::Vector3d(away.normalized()) : AnyPerpendicular(e);
+    for (int k = 0; k < 6; ++k) directions.push_back(Eigen::AngleAxisd(k * M_PI / 3, e) * d0);
+  } else {
+    Eigen::MatrixXd P(3, n);
+    for (int i = 0; i < n; ++i) P.col(i) = contacts[i].p_OC - centroid;
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(P, Eigen::ComputeFullU);
+    const Eigen::Vector3d normal = svd.matrixU().col(2);
+    directions.push_back(normal);
+    directions.push_back(-normal);
+    if (away.norm() > 1e-6) directions.push_back(away.normalized());
+  }
+  // The preshape in B: tip targets' counterparts and the palm's approach axis.
+  std::vector<Eigen::Isometry3d> X_BL;
+  hand.LinkPoses(hand.preshape, &X_BL);
+  std::vector<Eigen::Vector3d> tip_B;
+  Eigen::Vector3d tip_centroid = Eigen::Vector3d::Zero();
+  for (const Finger& f : hand.fingers) {
+    tip_B.push_back(X_BL[f.tip_link] * f.p_LT);
+  }
+  std::vector<int> perm(hand.fingers.size());
+  std::iota(perm.begin(), perm.end(), 0);
+  const Eigen::Vector3d approach_B = hand.X_BP.linear() * hand.approach_P;
+  std::vector<Start> starts;
+  constexpr int kRolls = 6;
+  for (const Eigen::Vector3d& d : directions) {
+    // R_OB takes the approach axis onto -d; then rolls about d.
+    const Eigen::Matrix3d R0 = Eigen::Quaterniond::FromTwoVectors(approach_B, -d).toRotationMatrix();
+    for (int k = 0; k < kRolls; ++k) {
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(2 * M_PI * k / kRolls, d) * R0;
+      // The best assignment of fingers (any n of them) to contacts, with the palm placed so
+      // that the assigned tips' centroid meets the targets'.
+      std::vector<int> order = perm;
+      std::sort(order.begin(), order.end());
+      Start best{Eigen::Isometry3d::Identity(), {}, std::numeric_limits<double>::infinity()};
+      do {
+        Eigen::Vector3d target_mean = Eigen::Vector3d::Zero();
+        tip_centroid.setZero();
+        for (int i = 0; i < n; ++i) {
+          target_mean += Target(hand.fingers[order[i]], contacts[i]);
+          tip_centroid += R * tip_B[order[i]];
+        }
+        const Eigen::Vector3d t = (target_mean - tip_centroid) / n;
+        double cost = 0;
+        for (int i = 0; i < n; ++i)
+          cost += (R * tip_B[order[i]] + t - Target(hand.fingers[order[i]], contacts[i])).squaredNorm();
+        if (cost < best.cost) {
+          best.cost = cost;
+          best.finger.assign(order.begin(), order.begin() + n);
+          best.X_OB.linear() = R;
+          best.X_OB.translation() = t;
+        }
+      } while (std::next_permutation(order.begin(), order.end()));
+      starts.push_back(best);
+    }
+  }
+  std::stable_sort(starts.begin(), starts.end(), [](const Start& a, const Start& b) { return a.cost < b.cost; });
+  return starts;
+}
+
+/// Which check a posture fails, if any. `touching`: the fingertips may touch the object near
+/// their contacts (in the grasp, and while closing onto it); otherwise nothing may.
+std::optional<CandidateRejection> Collides(const PosingContext& ctx, const std::vector<stability::Contact>& contacts,
+                                           const std::vector<int>& finger, const Eigen::Isometry3d& X_OB,
+                                           const Eigen::VectorXd& x, bool touching, bool check_self) {
+  const ArticulatedHand& hand = ctx.hand;
+  std::vector<Eigen::Isometry3d> X_BL;
+  hand.LinkPoses(x, &X_BL);
+  if (check_self)
+    for (const auto& [a, b] : hand.self_collision_pairs)
+      for (const LinkBody& ba : hand.links[a].bodies)
+        for (const LinkBody& bb : hand.links[b].bodies)
+          if (geometry::BodiesCollide(ba.shape, X_BL[a] * ba.X_LS, bb.shape, X_BL[b] * bb.X_LS))
+            return CandidateRejection::kHandSelfCollision;
+  if (ctx.table)
+    for (std::size_t l = 0; l < hand.links.size(); ++l)
+      for (const LinkBody& body : hand.links[l].bodies)
+        if (ctx.table->BodyHits(body.shape, X_OB * X_BL[l] * body.X_LS)) return CandidateRejection::kHandBelowTable;
+  // The contact each link's rigid body may touch, if it carries a fingertip.
+  std::vector<int> contact_of_body(hand.links.size(), -1);
+  if (touching)
+    for (std::size_t i = 0; i < contacts.size(); ++i) contact_of_body[hand.RigidParentOf(hand.fingers[finger[i]].tip_link)] = static_cast<int>(i);
+  for (std::size_t l = 0; l < hand.links.size(); ++l) {
+    const int c = contact_of_body[hand.RigidParentOf(static_cast<int>(l))];
+    for (const LinkBody& body : hand.links[l].bodies) {
+      const std::vector<Eigen::Vector3d> points = ctx.object.BodyContacts(body.shape, X_OB * X_BL[l] * body.X_LS, 16);
+      if (points.empty()) continue;
+      if (c < 0) return CandidateRejection::kHandHitsObject;
+      const Finger& f = hand.fingers[finger[c]];
+      const double zone = f.kind == TipKind::kSphere ? 1.5 * f.radius : f.half_extent.norm() + f.radius;
+      for (const Eigen::Vector3d& p : points)
+        if ((p - contacts[c].p_OC).norm() > zone) return CandidateRejection::kHandHitsObject;
+    }
+  }
+  return std::nullopt;
+}
+
+Eigen::VectorXd JointTorques(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts,
+                             const std::vector<int>& finger, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& x) {
+  std::vector<Eigen::Isometry3d> X_BL;
+  hand.LinkPoses(x, &X_BL);
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(hand.joints.size()));
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    for (int j : hand.fingers[finger[i]].joints) {
+      const HandJoint& joint = hand.joints[j];
+      const Eigen::Isometry3d X_OC = X_OB * X_BL[joint.child];
+      const Eigen::Vector3d a = X_OC.linear() * joint.axis;
+      // Virtual work: the joint holds the finger's push f_C at the contact, τ = Jᵀ f.
+      tau[j] += joint.type == JointType::kPrismatic ? a.dot(contacts[i].f_C)
+                                                    : a.cross(contacts[i].p_OC - X_OC.translation()).dot(contacts[i].f_C);
+    }
+  }
+  return tau;
+}
+
+/// The pre-grasp and the path from it: the palm in from the retreat with the fingers open,
+/// then the fingers closing. Tries the open hand, then half open.
+std::optional<CandidateRejection> PlanPregrasp(const PosingContext& ctx, const std::vector<stability::Contact>& contacts,
+                                               const std::vector<int>& finger, HandPosture* out) {
+  const ArticulatedHand& hand = ctx.hand;
+  const Eigen::Vector3d approach = out->X_OP.linear() * hand.approach_P;
+  for (double opening : {1.0, 0.5}) {
+    Eigen::VectorXd x_open = out->x;
+    for (const auto& [k, value] : hand.open) x_open[k] += opening * (value - out->x[k]);
+    bool clear = true;
+    for (int step = 0; step <= 4 && clear; ++step) {  // the palm moving in, fingers open
+      Eigen::Isometry3d X = out->X_OB;
+      X.pretranslate(-hand.retreat * (1.0 - step / 4.0) * approach);
+      clear = !Collides(ctx, contacts, finger, X, x_open, /*touching=*/false, /*check_self=*/step == 0);
+    }
+    for (int step = 1; step <= 3 && clear; ++step) {  // the fingers closing
+      const Eigen::VectorXd x_step = x_open + step / 4.0 * (out->x - x_open);
+      clear = !Collides(ctx, contacts, finger, out->X_OB, x_step, /*touching=*/true, /*check_self=*/true);
+    }
+    if (!clear) continue;
+    out->pregrasp_X_OB = out->X_OB;
+    out->pregrasp_X_OB.pretranslate(-hand.retreat * approach);
+    out->pregrasp_X_OP = out->pregrasp_X_OB * hand.X_BP;
+    out->pregrasp_x = x_open;
+    out->pregrasp_q = hand.JointPositions(x_open);
+    return std::nullopt;
+  }
+  return CandidateRejection::kHandPregraspBlocked;
+}
+
+}  // namespace
+
+}  // namespace grasp::planner::internal
+
+namespace grasp::planner {
+
+std::vector<PosedLinkMesh> PosedHandMeshes(const ArticulatedHand& hand, const HandPosture& posture, bool pregrasp) {
+  std::vector<Eigen::Isometry3d> X_BL;
+  hand.LinkPoses(pregrasp ? posture.pregrasp_x : posture.x, &X_BL);
+  const Eigen::Isometry3d& X_OB = pregrasp ? posture.pregrasp_X_OB : posture.X_OB;
+  std::vector<PosedLinkMesh> out;
+  for (std::size_t l = 0; l < hand.links.size(); ++l)
+    for (const LinkBody& body : hand.links[l].bodies) {
+      PosedLinkMesh& m = out.emplace_back();
+      m.link = hand.links[l].name;
+      m.mesh = body.shape.triangles();
+      const Eigen::Isometry3d X = X_OB * X_BL[l] * body.X_LS;
+      for (Eigen::Index v = 0; v < m.mesh.num_vertices(); ++v) m.mesh.V.row(v) = (X * Eigen::Vector3d(m.mesh.V.row(v))).transpose();
+    }
+  return out;
+}
+
+}  // namespace grasp::planner
+
+namespace grasp::planner::internal {
+
+std::optional<CandidateRejection> PoseHand(const std::vector<stability::Contact>& contacts, const PosingContext& ctx,
+                                           HandPosture* out) {
+  const ArticulatedHand& hand = ctx.hand;
+  if (contacts.size() > hand.fingers.size() || contacts.empty()) return CandidateRejection::kHandUnreachable;
+  std::optional<CandidateRejection> furthest = CandidateRejection::kHandUnreachable;
+  auto further = [&](CandidateRejection r) {
+    if (static_cast<int>(r) > static_cast<int>(*furthest)) furthest = r;
+  };
+  for (const Start& start : Starts(hand, contacts, ctx.p_ref)) {
+    Eigen::Isometry3d X_OB = start.X_OB;
+    Eigen::VectorXd x = hand.preshape;
+    const Reach reach(hand, contacts, start.finger);
+    if (!reach.Solve(&X_OB, &x)) continue;
+    if (const auto hit = Collides(ctx, contacts, start.finger, X_OB, x, /*touching=*/true, /*check_self=*/true)) {
+      further(*hit);
+      continue;
+    }
+    const Eigen::VectorXd tau = JointTorques(hand, contacts, start.finger, X_OB, x);
+    bool within_effort = true;
+    for (std::size_t j = 0; j < hand.joints.size(); ++j)
+      if (hand.joints[j].effort > 0 && std::abs(tau[static_cast<Eigen::Index>(j)]) > hand.joints[j].effort)
+        within_effort = false;
+    if (!within_effort) {
+      further(CandidateRejection::kHandEffortLimit);
+      continue;
+    }
+    HandPosture posture;
+    posture.X_OB = X_OB;
+    posture.X_OP = X_OB * hand.X_BP;
+    posture.x = x;
+    posture.q = hand.JointPositions(x);
+    posture.finger = start.finger;
+    posture.joint_torques = tau;
+    std::vector<Eigen::Isometry3d> X_BL;
+    hand.LinkPoses(x, &X_BL);
+    for (int f : start.finger) posture.fingertip_centres.push_back(X_OB * X_BL[hand.fingers[f].tip_link] * hand.fingers[f].p_LT);
+    if (const auto blocked = PlanPregrasp(ctx, contacts, start.finger, &posture)) {
+      further(*blocked);
+      continue;
+    }
+    *out = std::move(posture);
+    return std::nullopt;
+  }
+  return furthest;
+}
+
+}  // namespace grasp::planner::internal

@@ -1,0 +1,434 @@
+// Real hands from URDF: loading, kinematics, and every reported grasp re-checked with a
+// second, minimal URDF walk of the test's own (tinyxml2, not urdfdom; its own rpy and joint
+// motion), brute-force table checks and FCL on the posed link meshes.
+
+#include <fcl/fcl.h>
+#include <gtest/gtest.h>
+#include <tinyxml2.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "apps/file_io.h"
+#include "apps/plan_json.h"
+#include "geometry/clearance.h"
+#include "geometry/mesh_loader.h"
+#include "planner/articulated_hand.h"
+#include "planner/grasp_planner.h"
+#include "planner/hand_posing.h"
+
+namespace grasp::planner {
+namespace {
+
+const char* const kHands[] = {"allegro_right", "barrett_bh282", "robotiq_3f", "franka_hand"};
+
+std::string HandFile(const std::string& name) { return std::string(GRASP_SOURCE_DIR) + "/hands/" + name + "/hand.json"; }
+
+HandModel LoadHand(const std::string& name) {
+  return io::ParseHandJson(io::ReadTextFile(HandFile(name)), HandFile(name));
+}
+
+/// The test's own URDF walk: joints by child link, poses composed from the root.
+class UrdfWalk {
+ public:
+  struct Joint {
+    std::string name, type, parent, child, mimic;
+    Eigen::Isometry3d origin{Eigen::Isometry3d::Identity()};
+    Eigen::Vector3d axis{1, 0, 0};
+    double lower{0}, upper{0}, effort{0}, multiplier{1}, offset{0};
+  };
+
+  explicit UrdfWalk(const std::string& path) {
+    tinyxml2::XMLDocument doc;
+    EXPECT_EQ(doc.LoadFile(path.c_str()), tinyxml2::XML_SUCCESS) << path;
+    for (auto* e = doc.RootElement()->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+      Joint j;
+      j.name = e->Attribute("name");
+      j.type = e->Attribute("type");
+      j.parent = e->FirstChildElement("parent")->Attribute("link");
+      j.child = e->FirstChildElement("child")->Attribute("link");
+      if (auto* o = e->FirstChildElement("origin")) {
+        const Eigen::Vector3d xyz = Triple(o->Attribute("xyz")), rpy = Triple(o->Attribute("rpy"));
+        j.origin.translation() = xyz;
+        j.origin.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+      }
+      if (auto* a = e->FirstChildElement("axis")) j.axis = Triple(a->Attribute("xyz")).normalized();
+      if (auto* l = e->FirstChildElement("limit")) {
+        j.lower = l->DoubleAttribute("lower");
+        j.upper = l->DoubleAttribute("upper");
+        j.effort = l->DoubleAttribute("effort");
+      }
+      if (auto* m = e->FirstChildElement("mimic")) {
+        j.mimic = m->Attribute("joint");
+        j.multiplier = m->DoubleAttribute("multiplier", 1.0);
+        j.offset = m->DoubleAttribute("offset", 0.0);
+      }
+      by_child_[j.child] = joints_.size();
+      joints_.push_back(j);
+    }
+  }
+
+  const std::vector<Joint>& joints() const { return joints_; }
+
+  /// The link's pose in the root frame for named joint values (absent: 0).
+  Eigen::Isometry3d Pose(const std::string& link, const std::map<std::string, double>& q) const {
+    const auto it = by_child_.find(link);
+    if (it == by_child_.end()) return Eigen::Isometry3d::Identity();  // the root
+    const Joint& j = joints_[it->second];
+    Eigen::Isometry3d X = Pose(j.parent, q) * j.origin;
+    const double v = q.count(j.name) ? q.at(j.name) : 0.0;
+    if (j.type == "prismatic") X.translation() += X.linear() * (v * j.axis);
+    else if (j.type == "revolute" || j.type == "continuous") X.linear() = X.linear() * Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
+    return X;
+  }
+
+  /// The joint (in the root frame) of the named joint's child link: axis and origin.
+  void Axis(const std::string& joint, const std::map<std::string, double>& q, Eigen::Vector3d* a, Eigen::Vector3d* o) const {
+    for (const Joint& j : joints_)
+      if (j.name == joint) {
+        const Eigen::Isometry3d X = Pose(j.child, q);
+        *a = X.linear() * j.axis;
+        *o = X.translation();
+      }
+  }
+
+ private:
+  static Eigen::Vector3d Triple(const char* text) {
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    if (!text) return v;
+    std::istringstream in(text);
+    in >> v.x() >> v.y() >> v.z();
+    return v;
+  }
+  std::vector<Joint> joints_;
+  std::map<std::string, std::size_t> by_child_;
+};
+
+TEST(UrdfHandTest, BundledHandsLoadWithTheirJointsAndCouplings) {
+  struct Expected {
+    const char* name;
+    int fingers, joints_moving, variables;
+  };
+  // Allegro 16 independent; Barrett 8 moving, 4 mimic; Robotiq 11, the scissor coupled;
+  // Franka 2, one mimic.
+  for (const Expected& e : {Expected{"allegro_right", 4, 16, 16}, Expected{"barrett_bh282", 3, 8, 4},
+                            Expected{"robotiq_3f", 3, 11, 10}, Expected{"franka_hand", 2, 2, 1}}) {
+    const HandModel hand = LoadHand(e.name);
+    ASSERT_TRUE(hand.articulated) << e.name;
+    const ArticulatedHand& a = *hand.articulated;
+    EXPECT_EQ(hand.fingers, e.fingers) << e.name;
+    int moving = 0;
+    for (const HandJoint& j : a.joints) moving += j.moves() ? 1 : 0;
+    EXPECT_EQ(moving, e.joints_moving) << e.name;
+    EXPECT_EQ(a.num_variables(), e.variables) << e.name;
+    EXPECT_FALSE(a.self_collision_pairs.empty()) << e.name;
+    EXPECT_TRUE(a.WithinLimits(a.preshape)) << e.name << ": the preshape is clamped into the limits";
+    EXPECT_GT(hand.max_span, 0.05) << e.name;
+    EXPECT_LT(hand.max_span, 0.6) << e.name;
+  }
+}
+
+TEST(UrdfHandTest, ForwardKinematicsAgreesWithAnIndependentWalk) {
+  for (const char* name : kHands) {
+    const HandModel hand = LoadHand(name);
+    const ArticulatedHand& a = *hand.articulated;
+    const UrdfWalk walk(a.urdf_path);
+    std::uint64_t state = 12345;
+    auto uniform = [&]() {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      return static_cast<double>(state >> 11) / 9007199254740992.0;
+    };
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::VectorXd x(a.num_variables());
+      for (int k = 0; k < a.num_variables(); ++k)
+        x[k] = a.variables[k].lower + (a.variables[k].upper - a.variables[k].lower) * uniform();
+      const Eigen::VectorXd q = a.JointPositions(x);
+      std::map<std::string, double> named;
+      for (std::size_t j = 0; j < a.joints.size(); ++j) named[a.joints[j].name] = q[static_cast<Eigen::Index>(j)];
+      // The URDF's mimic rule holds for every mimic joint.
+      for (const UrdfWalk::Joint& j : walk.joints())
+        if (!j.mimic.empty()) {
+          EXPECT_NEAR(named[j.name], j.multiplier * named[j.mimic] + j.offset, 1e-12) << j.name;
+        }
+      std::vector<Eigen::Isometry3d> X;
+      a.LinkPoses(x, &X);
+      for (std::size_t l = 0; l < a.links.size(); ++l)
+        EXPECT_LT((X[l].matrix() - walk.Pose(a.links[l].name, named).matrix()).cwiseAbs().maxCoeff(), 1e-12)
+            << name << " link " << a.links[l].name;
+    }
+  }
+}
+
+TEST(UrdfHandTest, AllegroIndexFlexionMovesTheTipAsDocumented) {
+  // shared/hands/README.md: joint_1.0..3.0 = 0.8 moves link_3.0_tip from (0, 0.055, 0.133)
+  // to (0.095, 0.046, 0.032).
+  const UrdfWalk walk(std::string(GRASP_SOURCE_DIR) + "/hands/allegro_right/allegro_right.urdf");
+  const Eigen::Vector3d straight = walk.Pose("link_3.0_tip", {}).translation();
+  const Eigen::Vector3d flexed =
+      walk.Pose("link_3.0_tip", {{"joint_1.0", 0.8}, {"joint_2.0", 0.8}, {"joint_3.0", 0.8}}).translation();
+  EXPECT_LT((straight - Eigen::Vector3d(0, 0.055, 0.133)).norm(), 1.5e-3);
+  EXPECT_LT((flexed - Eigen::Vector3d(0.095, 0.046, 0.032)).norm(), 1.5e-3);
+}
+
+TEST(UrdfHandTest, BadHandFilesNameTheField) {
+  const std::string dir = std::string(GRASP_SOURCE_DIR) + "/hands/allegro_right/";
+  auto parse = [&](const std::string& text) { return io::ParseHandJson(text, dir + "bad.json"); };
+  auto message = [&](const std::string& text) {
+    try {
+      parse(text);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string finger =
+      R"({"tip_link": "link_3.0_tip", "sphere": {"center": [0,0,0], "radius": 0.012}, "joints": ["joint_0.0","joint_1.0","joint_2.0","joint_3.0"]})";
+  const std::string thumb =
+      R"({"tip_link": "link_15.0_tip", "sphere": {"center": [0,0,0], "radius": 0.012}, "joints": ["joint_12.0","joint_13.0","joint_14.0","joint_15.0"]})";
+  auto hand = [&](const std::string& urdf, const std::string& palm, const std::string& fingers) {
+    return R"({"urdf": ")" + urdf + R"(", "palm_link": ")" + palm + R"(", "approach_axis": [1,0,0], "fingers": [)" +
+           fingers + "]}";
+  };
+  EXPECT_NO_THROW(parse(hand("allegro_right.urdf", "palm_link", finger + "," + thumb)));
+  EXPECT_NE(message(hand("missing.urdf", "palm_link", finger + "," + thumb)).find("missing.urdf"), std::string::npos);
+  EXPECT_NE(message(hand("allegro_right.urdf", "hand", finger + "," + thumb)).find("palm_link = 'hand'"), std::string::npos);
+  std::string wrong_joints = thumb;
+  wrong_joints.replace(wrong_joints.find("joint_15.0"), 10, "joint_3.0");
+  EXPECT_NE(message(hand("allegro_right.urdf", "palm_link", finger + "," + wrong_joints)).find("fingers[1].joints"),
+            std::string::npos);
+  EXPECT_NE(message(hand("allegro_right.urdf", "palm_link", finger)).find("2 to 5 fingers"), std::string::npos);
+  EXPECT_NE(message(R"({"urdf": "allegro_right.urdf", "palm_link": "palm_link"})").find("approach_axis"),
+            std::string::npos);
+}
+
+/// Every reported grasp of a hand plan, re-checked independently.
+void CheckGrasps(const std::string& name, const HandModel& hand, const GraspPlanResult& result,
+                 const geometry::TriangleMesh& mesh) {
+  const ArticulatedHand& a = *hand.articulated;
+  const UrdfWalk walk(a.urdf_path);
+  // FCL model of the object, for the posed link meshes.
+  std::vector<fcl::Vector3d> vertices;
+  std::vector<fcl::Triangle> triangles;
+  for (Eigen::Index v = 0; v < mesh.num_vertices(); ++v) vertices.push_back(mesh.V.row(v).transpose());
+  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) triangles.emplace_back(mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
+  auto object_bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  object_bvh->beginModel();
+  object_bvh->addSubModel(vertices, triangles);
+  object_bvh->endModel();
+  const fcl::CollisionObjectd object(object_bvh, fcl::Transform3d::Identity());
+  // Points where a posed link touches the object.
+  auto touches = [&](const geometry::TriangleMesh& body, const Eigen::Isometry3d& X_OS) {
+    std::vector<fcl::Vector3d> v;
+    std::vector<fcl::Triangle> t;
+    for (Eigen::Index i = 0; i < body.num_vertices(); ++i) v.push_back(X_OS * Eigen::Vector3d(body.V.row(i)));
+    for (Eigen::Index f = 0; f < body.num_faces(); ++f) t.emplace_back(body.F(f, 0), body.F(f, 1), body.F(f, 2));
+    auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+    bvh->beginModel();
+    bvh->addSubModel(v, t);
+    bvh->endModel();
+    const fcl::CollisionObjectd link(bvh, fcl::Transform3d::Identity());
+    fcl::CollisionRequestd request(64, true);
+    fcl::CollisionResultd out;
+    fcl::collide(&link, &object, request, out);
+    std::vector<Eigen::Vector3d> points;
+    for (std::size_t i = 0; i < out.numContacts(); ++i) points.push_back(out.getContact(i).pos);
+    return points;
+  };
+  auto pose_of = [&](const nlohmann::json& p) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) X.linear()(r, c) = p["rotation"][3 * r + c].get<double>();
+      X.translation()[r] = p["translation"][r].get<double>();
+    }
+    return X;
+  };
+  const nlohmann::json plan = io::PlanToJson(result, {"mesh", 1.0, mesh.num_faces()}, hand, {});
+  int checked = 0;
+  for (const char* list : {"grasps", "frictional_grasps"}) {
+    for (const nlohmann::json& g : plan[list]) {
+      ++checked;
+      const std::string where = name + " " + list + " rank " + std::to_string(g["rank"].get<int>());
+      ASSERT_TRUE(g.contains("hand_pose")) << where;
+      std::map<std::string, double> q, q_pre;
+      for (const auto& item : g["joint_positions"].items()) q[item.key()] = item.value().get<double>();
+      for (const auto& item : g["pregrasp_joint_positions"].items()) q_pre[item.key()] = item.value().get<double>();
+      // Every moving joint is reported, within its limits, mimic joints following.
+      for (const UrdfWalk::Joint& j : walk.joints()) {
+        if (j.type == "fixed") continue;
+        ASSERT_TRUE(q.count(j.name)) << where << " " << j.name;
+        EXPECT_GE(q[j.name], j.lower - 1e-9) << where << " " << j.name;
+        EXPECT_LE(q[j.name], j.upper + 1e-9) << where << " " << j.name;
+        EXPECT_GE(q_pre[j.name], j.lower - 1e-9) << where << " pre-grasp " << j.name;
+        EXPECT_LE(q_pre[j.name], j.upper + 1e-9) << where << " pre-grasp " << j.name;
+        if (!j.mimic.empty()) {
+          EXPECT_NEAR(q[j.name], j.multiplier * q[j.mimic] + j.offset, 1e-9) << where;
+        }
+      }
+      // The palm pose (palm link = root link for every bundled hand), the tips on their targets.
+      const Eigen::Isometry3d X_OB = pose_of(g["hand_pose"]) * a.X_BP.inverse();
+      const Eigen::Isometry3d X_OB_pre = pose_of(g["pregrasp_hand_pose"]) * a.X_BP.inverse();
+      std::map<std::string, double> torque;
+      for (std::size_t i = 0; i < g["contacts"].size(); ++i) {
+        const nlohmann::json& c = g["contacts"][i];
+        const Eigen::Vector3d p(c["position"][0], c["position"][1], c["position"][2]);
+        const Eigen::Vector3d n(c["normal"][0], c["normal"][1], c["normal"][2]);
+        const Eigen::Vector3d f(c["force"][0], c["force"][1], c["force"][2]);
+        const std::string link = g["finger_links"][i];
+        const Finger* finger = nullptr;
+        for (const Finger& k : a.fingers)
+          if (a.links[k.tip_link].name == link) finger = &k;
+        ASSERT_NE(finger, nullptr) << where << " " << link;
+        const Eigen::Isometry3d X_OL = X_OB * walk.Pose(link, q);
+        const Eigen::Vector3d centre = X_OL * finger->p_LT;
+        const Eigen::Vector3d reported(g["fingertip_centers"][i][0], g["fingertip_centers"][i][1],
+                                       g["fingertip_centers"][i][2]);
+        EXPECT_LT((centre - reported).norm(), 1e-4) << where << " contact " << i << ": FK of the reported joints";
+        if (finger->kind == TipKind::kSphere) {
+          EXPECT_LT((centre - (p + finger->radius * n)).norm(), 1e-4) << where << " contact " << i;
+        } else {
+          const Eigen::Vector3d m = X_OL.linear() * finger->n_L;
+          EXPECT_LT(std::abs(m.dot(p - centre)), 1e-4) << where << " contact " << i << ": pad plane through it";
+          EXPECT_LT(m.dot(n), -std::cos(2.6 * M_PI / 180)) << where << " contact " << i << ": pad against it";
+          const Eigen::Vector3d u = X_OL.linear() * finger->u_L, w = m.cross(u);
+          EXPECT_LE(std::abs(u.dot(p - centre)), finger->half_extent[0] + 1e-4) << where << " on the pad";
+          EXPECT_LE(std::abs(w.dot(p - centre)), finger->half_extent[1] + 1e-4) << where << " on the pad";
+        }
+        for (int j : finger->joints) {  // τ = Jᵀ f with the test's own joint axes
+          Eigen::Vector3d axis = Eigen::Vector3d::Zero(), origin = Eigen::Vector3d::Zero();
+          walk.Axis(a.joints[j].name, q, &axis, &origin);
+          axis = X_OB.linear() * axis;
+          origin = X_OB * origin;
+          torque[a.joints[j].name] +=
+              a.joints[j].type == JointType::kPrismatic ? axis.dot(f) : axis.cross(p - origin).dot(f);
+        }
+      }
+      for (const UrdfWalk::Joint& j : walk.joints()) {
+        if (j.type == "fixed") continue;
+        EXPECT_NEAR(g["joint_torques"][j.name].get<double>(), torque[j.name], 1e-6) << where << " " << j.name;
+        if (j.effort > 0) {
+          EXPECT_LE(std::abs(torque[j.name]), j.effort) << where << " " << j.name;
+        }
+      }
+      // No link within the object but the fingertips near their contacts; none at the
+      // pre-grasp; none below the table (every posed vertex, brute force).
+      std::map<std::string, Eigen::Vector3d> tip_contact;
+      for (std::size_t i = 0; i < g["contacts"].size(); ++i)
+        tip_contact[g["finger_links"][i]] = Eigen::Vector3d(g["contacts"][i]["position"][0],
+                                                            g["contacts"][i]["position"][1],
+                                                            g["contacts"][i]["position"][2]);
+      for (std::size_t l = 0; l < a.links.size(); ++l) {
+        // The fingertip's rigid body: the tip link and the links fixed to it.
+        const std::string tip = a.links[a.RigidParentOf(static_cast<int>(l))].name;
+        std::string carried;
+        for (const Finger& k : a.fingers)
+          if (a.RigidParentOf(k.tip_link) == a.RigidParentOf(static_cast<int>(l))) carried = a.links[k.tip_link].name;
+        for (const LinkBody& body : a.links[l].bodies) {
+          const Eigen::Isometry3d X = X_OB * walk.Pose(a.links[l].name, q) * body.X_LS;
+          for (const Eigen::Vector3d& point : touches(body.shape.triangles(), X)) {
+            ASSERT_FALSE(carried.empty()) << where << ": link " << a.links[l].name << " touches the object at "
+                                          << point.transpose();
+            EXPECT_LT((point - tip_contact[carried]).norm(), 0.045) << where << ": " << a.links[l].name;
+          }
+          const Eigen::Isometry3d X_pre = X_OB_pre * walk.Pose(a.links[l].name, q_pre) * body.X_LS;
+          EXPECT_TRUE(touches(body.shape.triangles(), X_pre).empty())
+              << where << ": pre-grasp link " << a.links[l].name << " touches the object";
+          if (!hand.table) continue;
+          for (Eigen::Index v = 0; v < body.shape.triangles().num_vertices(); ++v) {
+            EXPECT_GE(hand.table->nhat.dot(X * Eigen::Vector3d(body.shape.triangles().V.row(v))),
+                      hand.table->offset - 1e-9)
+                << where << ": " << a.links[l].name << " below the table";
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 0) << name << ": no grasp to check";
+}
+
+GraspPlanRequest SmallRequest(int threads) {
+  GraspPlanRequest request;
+  request.max_candidates = 6000;
+  request.top_k = 5;
+  request.threads = threads;
+  return request;
+}
+
+TEST(UrdfHandTest, EveryReportedGraspChecksOutIndependently) {
+  const geometry::TriangleMesh mesh = geometry::LoadMesh(GRASP_SHARED_MESHES "/ycb_006_mustard_bottle.obj").mesh;
+  for (const char* name : kHands) {
+    const HandModel hand = LoadHand(name);
+    const GraspPlanResult result = PlanGrasps(mesh, hand, SmallRequest(2));
+    EXPECT_NE(result.status, GraspPlanStatus::kNoGrasp) << name << ": " << result.message;
+    CheckGrasps(name, hand, result, mesh);
+  }
+}
+
+TEST(UrdfHandTest, OnATableNoLinkReachesBelowIt) {
+  const geometry::TriangleMesh mesh = geometry::LoadMesh(GRASP_SHARED_MESHES "/ycb_006_mustard_bottle.obj").mesh;
+  HandModel hand = LoadHand("allegro_right");
+  hand.table = TablePlane{Eigen::Vector3d::UnitZ(), mesh.V.col(2).minCoeff()};
+  const GraspPlanResult result = PlanGrasps(mesh, hand, SmallRequest(2));
+  ASSERT_FALSE(result.grasps.empty() && result.frictional_grasps.empty()) << result.message;
+  CheckGrasps("allegro_right on a table", hand, result, mesh);
+}
+
+TEST(UrdfHandTest, OutputIsTheSameForOneAndTwoThreads) {
+  const geometry::TriangleMesh mesh = geometry::LoadMesh(GRASP_SHARED_MESHES "/ycb_010_potted_meat_can.obj").mesh;
+  for (const char* name : {"allegro_right", "franka_hand"}) {
+    const HandModel hand = LoadHand(name);
+    auto plan = [&](int threads) {
+      nlohmann::json j = io::PlanToJson(PlanGrasps(mesh, hand, SmallRequest(threads)), {"m", 1.0, 0}, hand, {});
+      j["stats"].erase("seconds");
+      return j.dump();
+    };
+    EXPECT_EQ(plan(1), plan(2)) << name;
+  }
+}
+
+/// A contact on a box face: outward normal n, pressed with 5 N.
+stability::Contact On(const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+  stability::Contact c;
+  c.p_OC = p;
+  c.nhat_C = n.normalized();
+  c.d1_C = std::abs(c.nhat_C.z()) < 0.9 ? c.nhat_C.cross(Eigen::Vector3d::UnitZ()).normalized()
+                                        : c.nhat_C.cross(Eigen::Vector3d::UnitX()).normalized();
+  c.f_C = -5 * c.nhat_C;
+  return c;
+}
+
+TEST(UrdfHandTest, TheStarAndTheFourSidedBoxGraspAreImpossibleForEveryHand) {
+  // The 5-finger star around a sphere of 40 mm radius (normals radiating in a plane), and
+  // one finger on each of the four side faces of the cracker box (16 × 6 × 21 cm), as the
+  // free-fingertip model produced them.
+  geometry::TriangleMesh box = geometry::CollisionShape::Box({0.16, 0.06, 0.21}).triangles();
+  const geometry::ClearanceChecker box_clearance(box);
+  std::vector<stability::Contact> star, four_sides;
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::Vector3d n(std::cos(2 * M_PI * k / 5), std::sin(2 * M_PI * k / 5), 0);
+    star.push_back(On(0.04 * n, n));
+  }
+  for (const Eigen::Vector3d& n : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(-1, 0, 0),
+                                   Eigen::Vector3d(0, -1, 0)})
+    four_sides.push_back(On(Eigen::Vector3d(0.08 * n.x(), 0.03 * n.y(), 0), n));
+  for (const char* name : kHands) {
+    const HandModel hand = LoadHand(name);
+    const internal::PosingContext ctx{*hand.articulated, box_clearance, nullptr, Eigen::Vector3d::Zero()};
+    HandPosture posture;
+    EXPECT_TRUE(internal::PoseHand(star, ctx, &posture).has_value()) << name << ": the star";
+    EXPECT_TRUE(internal::PoseHand(four_sides, ctx, &posture).has_value()) << name << ": the four-sided box";
+  }
+  // And a grasp a hand can make is posed: the Franka jaws across the box's 6 cm, 2 cm below its top
+  const HandModel franka = LoadHand("franka_hand");
+  const internal::PosingContext ctx{*franka.articulated, box_clearance, nullptr, Eigen::Vector3d::Zero()};
+  HandPosture posture;
+  const auto rejection = internal::PoseHand({On({0, 0.03, 0.085}, {0, 1, 0}), On({0, -0.03, 0.085}, {0, -1, 0})}, ctx, &posture);
+  EXPECT_FALSE(rejection.has_value()) << ToString(*rejection);
+}
+
+}  // namespace
+}  // namespace grasp::planner
