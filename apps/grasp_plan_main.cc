@@ -126,6 +126,10 @@ int main(int argc, char** argv) {
   app.add_option("--export-scene", scene_path,
                  "write the mesh with every reported grasp's fingertips and links (nodes grasp1, grasp2, ...) "
                  "as .glb (any glTF viewer), .ply, .stl or .obj");
+  std::string object_pose_path;
+  app.add_option("--object-pose", object_pose_path,
+                 "the object's pose in the world, a JSON file {\"rotation\": 3x3 row-major, \"translation\": [x, y, z]} "
+                 "(m): each hand grasp also gets its poses in the world frame");
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
   app.footer("Exit codes: 0 a stable grasp found (status success); 3 none found, none stable, or the time "
              "limit (status no_grasp, no_stable_grasp, time_limit; stderr and the output say why, and any grasps "
@@ -138,6 +142,9 @@ int main(int argc, char** argv) {
     if (!output_path.empty()) grasp::io::CheckOutputPath(output_path);
     if (!scene_path.empty()) grasp::io::CheckOutputPath(scene_path);
     const HandModel hand = grasp::io::MakeHand(plan);
+    std::optional<Eigen::Isometry3d> X_WO;
+    if (!object_pose_path.empty())
+      X_WO = grasp::io::ParsePoseJson(grasp::io::ReadTextFile(object_pose_path), object_pose_path);
     grasp::planner::GraspPlanRequest request = grasp::io::MakeRequest(plan);
     const std::string scene_format = scene_path.empty() ? "" : SceneFormatFor(scene_path);
     const grasp::geometry::MeshLoadOptions load = grasp::io::MakeLoadOptions(plan);
@@ -158,8 +165,12 @@ int main(int argc, char** argv) {
     for (const std::string& w : result.warnings) std::cerr << "grasp-plan: warning: " << mesh_path << ": " << w << "\n";
 
     const grasp::io::PlannedMeshInfo info{mesh_path, load.scale_to_m, static_cast<long>(loaded.mesh.num_faces())};
-    const std::string document = format == "csv" ? grasp::io::PlanToCsv(result)
-                                                 : grasp::io::PlanToJson(result, info, hand, request).dump(2) + "\n";
+    nlohmann::json plan_json;
+    if (format != "csv") {
+      plan_json = grasp::io::PlanToJson(result, info, hand, request);
+      if (X_WO) grasp::io::AddWorldPoses(*X_WO, &plan_json);
+    }
+    const std::string document = format == "csv" ? grasp::io::PlanToCsv(result) : plan_json.dump(2) + "\n";
     if (!scene_path.empty() && !run->abandoned) {
       std::vector<grasp::geometry::SceneFinger> fingers;
       std::vector<grasp::geometry::SceneBody> bodies;

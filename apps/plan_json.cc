@@ -231,6 +231,51 @@ void HandPostureToJson(const planner::ArticulatedHand& hand, const planner::Hand
   (*o)["joint_torques"] = joints(posture.joint_torques);
 }
 
+Eigen::Isometry3d ParsePoseJson(const std::string& text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    Fail(source, "", std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object()) Fail(source, "", "expected a JSON object with rotation and translation, got " + TypeName(j));
+  CheckKeys(j, {"rotation", "translation", "comment"}, source, "");
+  const json& r = Require(j, "rotation", source, "");
+  if (!r.is_array() || r.size() != 9) Fail(source, "rotation", "expected 9 numbers (3×3, row-major)");
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (int k = 0; k < 9; ++k) X.linear()(k / 3, k % 3) = ReadNumber(r[k], source, "rotation[" + std::to_string(k) + "]");
+  X.translation() = ReadVector<3>(Require(j, "translation", source, ""), source, "translation");
+  const double orthonormal = (X.linear() * X.linear().transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (orthonormal > 1e-6 || std::abs(X.linear().determinant() - 1) > 1e-6)
+    Fail(source, "rotation", "is not a rotation (orthonormal, determinant 1, within 1e-6)");
+  return X;
+}
+
+void AddWorldPoses(const Eigen::Isometry3d& X_WO, json* plan) {
+  auto pose_of = [](const json& p) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    for (int k = 0; k < 9; ++k) X.linear()(k / 3, k % 3) = p["rotation"][k].get<double>();
+    for (int k = 0; k < 3; ++k) X.translation()[k] = p["translation"][k].get<double>();
+    return X;
+  };
+  auto point = [&](const json& p) {
+    return Vec(X_WO * Eigen::Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()));
+  };
+  (*plan)["object_pose"] = PoseToJson(X_WO);
+  for (const char* list : {"grasps", "frictional_grasps"})
+    for (json& g : (*plan)[list]) {
+      if (!g.contains("hand_pose")) continue;
+      json world;
+      world["hand_pose"] = PoseToJson(X_WO * pose_of(g["hand_pose"]));
+      world["pregrasp_hand_pose"] = PoseToJson(X_WO * pose_of(g["pregrasp_hand_pose"]));
+      world["fingertip_centers"] = json::array();
+      for (const json& c : g["fingertip_centers"]) world["fingertip_centers"].push_back(point(c));
+      world["contact_positions"] = json::array();
+      for (const json& c : g["contacts"]) world["contact_positions"].push_back(point(c["position"]));
+      g["world"] = world;
+    }
+}
+
 json HandToJson(const planner::HandModel& hand) {
   json j;
   if (hand.articulated) {

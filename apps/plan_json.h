@@ -25,6 +25,16 @@ nlohmann::json HandToJson(const planner::HandModel& hand);
 /// {"rotation": 3×3 row-major, "translation": [x, y, z]}.
 nlohmann::json PoseToJson(const Eigen::Isometry3d& X);
 
+/// Reads a pose file {"rotation": 3×3 row-major (9 numbers), "translation": [x, y, z] (m)}.
+/// @throws std::invalid_argument naming the file and field, also for a rotation that is not
+///   orthonormal with determinant 1 (within 1e-6).
+Eigen::Isometry3d ParsePoseJson(const std::string& text, const std::string& source);
+
+/// With the object at X_WO in the world: adds to the plan "object_pose" and to each grasp
+/// with a hand "world": {hand_pose, pregrasp_hand_pose, fingertip_centers, contact_positions}
+/// in the world frame.
+void AddWorldPoses(const Eigen::Isometry3d& X_WO, nlohmann::json* plan);
+
 /// A posed hand's fields of a grasp (docs/hands.md): hand_pose, joint_positions (every
 /// moving joint, mimic and coupled ones included), the pre-grasp's, finger_links,
 /// finger_names, joint_torques.

@@ -1,0 +1,36 @@
+#!/usr/bin/env python3
+"""Summary of bench/hand_bench.sh: per hand, the meshes with at least 10 distinct stable
+grasps (stable with or without friction; for the two-jaw Franka hand, stable with friction),
+the rejections by reason summed over the meshes, and the plan time against the fingertip-only
+plan of the same mesh (median and range of the per-mesh ratios)."""
+import glob, json, os, statistics, sys
+
+out = sys.argv[1]
+hands = ["allegro_right", "barrett_bh282", "robotiq_3f", "franka_hand"]
+for hand in hands:
+    plans = sorted(glob.glob(os.path.join(out, "*__%s.json" % hand)))
+    good, ratios, statuses, rejected, times = 0, [], {}, {}, []
+    for path in plans:
+        p = json.load(open(path))
+        tips = json.load(open(path.replace(".json", ".tips.json")))
+        want = "stable with friction" if hand == "franka_hand" else "stable with or without friction"
+        stable = 0
+        for ref in p["recommended"]:
+            g = p[ref["list"]][ref["rank"] - 1]
+            if g["verdict"] == want or (hand == "franka_hand" and g["verdict"].startswith("stable")):
+                stable += 1
+        good += stable >= 10
+        statuses[p["status"]] = statuses.get(p["status"], 0) + 1
+        for stats_key in ("candidates_rejected", "frictional_candidates_rejected"):
+            for k, v in p["stats"][stats_key].items():
+                if k.startswith("hand_"):
+                    rejected[k] = rejected.get(k, 0) + v
+        t, t0 = p["stats"]["seconds"]["total"], tips["stats"]["seconds"]["total"]
+        times.append(t)
+        ratios.append(t / t0)
+    if not plans:
+        continue
+    print("%s: %d meshes; %d with >= 10 distinct stable grasps; statuses %s" % (hand, len(plans), good, statuses))
+    print("  hand rejections: %s" % dict(sorted(rejected.items())))
+    print("  plan time / fingertip-only plan: median %.2fx (range %.2f-%.2fx); hand plan median %.2f s" %
+          (statistics.median(ratios), min(ratios), max(ratios), statistics.median(times)))
