@@ -352,6 +352,44 @@ void BuildFingers(const UrdfHandSpec& spec, const std::string& file, Articulated
   }
 }
 
+/// A seeded uniform number in [0, 1) (a fixed LCG, so that loading is the same everywhere).
+class Lcg {
+ public:
+  explicit Lcg(std::uint64_t seed) : state_(seed) {}
+  double operator()() {
+    state_ = state_ * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state_ >> 11) * (1.0 / 9007199254740992.0);
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+/// A posture drawn uniformly within the limits (continuous joints over [-π, π]).
+Eigen::VectorXd RandomPosture(const ArticulatedHand& hand, Lcg* uniform) {
+  Eigen::VectorXd x(hand.num_variables());
+  for (int k = 0; k < hand.num_variables(); ++k) {
+    const HandVariable& v = hand.variables[k];
+    const double lo = std::isfinite(v.lower) ? v.lower : -M_PI, hi = std::isfinite(v.upper) ? v.upper : M_PI;
+    x[k] = lo + (hi - lo) * (*uniform)();
+  }
+  return x;
+}
+
+bool LinksCollide(const ArticulatedHand& hand, const std::vector<Eigen::Isometry3d>& X, int a, int b) {
+  for (const LinkBody& ba : hand.links[a].bodies)
+    for (const LinkBody& bb : hand.links[b].bodies)
+      if (geometry::BodiesCollide(ba.shape, X[a] * ba.X_LS, bb.shape, X[b] * bb.X_LS)) return true;
+  return false;
+}
+
+/// The link pairs to check against each other, as MoveIt's setup assistant chooses them:
+/// not adjacent (joined by a joint, directly or through fixed joints), apart in the
+/// preshape, and not in collision in more than half of kSelfCollisionSamples random
+/// postures (coarse collision boxes of neighbouring links that overlap wherever the joints
+/// are: the Allegro's thumb link_13.0 and palm boxes in 72 % of postures).
+constexpr int kSelfCollisionSamples = 512;
+
 void FindSelfCollisionPairs(ArticulatedHand* hand) {
   std::vector<Eigen::Isometry3d> X;
   hand->LinkPoses(hand->preshape, &X);
@@ -364,15 +402,20 @@ void FindSelfCollisionPairs(ArticulatedHand* hand) {
     };
     return parent_body(ra) == rb || parent_body(rb) == ra;
   };
+  std::vector<std::pair<int, int>> pairs;
   for (int a = 0; a < n; ++a)
-    for (int b = a + 1; b < n; ++b) {
-      if (hand->links[a].bodies.empty() || hand->links[b].bodies.empty() || adjacent(a, b)) continue;
-      bool touching = false;
-      for (const LinkBody& ba : hand->links[a].bodies)
-        for (const LinkBody& bb : hand->links[b].bodies)
-          touching = touching || geometry::BodiesCollide(ba.shape, X[a] * ba.X_LS, bb.shape, X[b] * bb.X_LS);
-      if (!touching) hand->self_collision_pairs.emplace_back(a, b);
-    }
+    for (int b = a + 1; b < n; ++b)
+      if (!hand->links[a].bodies.empty() && !hand->links[b].bodies.empty() && !adjacent(a, b) &&
+          !LinksCollide(*hand, X, a, b))
+        pairs.emplace_back(a, b);
+  std::vector<int> hits(pairs.size(), 0);
+  Lcg uniform(0x5eed);
+  for (int sample = 0; sample < kSelfCollisionSamples; ++sample) {
+    hand->LinkPoses(RandomPosture(*hand, &uniform), &X);
+    for (std::size_t p = 0; p < pairs.size(); ++p) hits[p] += LinksCollide(*hand, X, pairs[p].first, pairs[p].second);
+  }
+  for (std::size_t p = 0; p < pairs.size(); ++p)
+    if (2 * hits[p] <= kSelfCollisionSamples) hand->self_collision_pairs.push_back(pairs[p]);
 }
 
 }  // namespace
@@ -431,22 +474,12 @@ HandModel UrdfHandModel(std::shared_ptr<const ArticulatedHand> hand, const HandM
   model.link_radius.reset();
   model.link_length = first.radius;
   model.min_spacing.reset();
-  // The span: seeded postures within the limits (a fixed LCG, so it is the same everywhere).
-  std::uint64_t state = 0x9e3779b97f4a7c15ULL;
-  auto uniform = [&]() {
-    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
-  };
+  // The span: seeded postures within the limits.
+  Lcg uniform(0x9e3779b97f4a7c15ULL);
   double span = 0;
   std::vector<Eigen::Isometry3d> X;
-  Eigen::VectorXd x(hand->num_variables());
   for (int sample = 0; sample < 4096; ++sample) {
-    for (int k = 0; k < hand->num_variables(); ++k) {
-      const HandVariable& v = hand->variables[k];
-      const double lo = std::isfinite(v.lower) ? v.lower : -M_PI, hi = std::isfinite(v.upper) ? v.upper : M_PI;
-      x[k] = sample == 0 ? hand->preshape[k] : lo + (hi - lo) * uniform();
-    }
-    hand->LinkPoses(x, &X);
+    hand->LinkPoses(sample == 0 ? hand->preshape : RandomPosture(*hand, &uniform), &X);
     for (std::size_t a = 0; a < hand->fingers.size(); ++a)
       for (std::size_t b = a + 1; b < hand->fingers.size(); ++b)
         span = std::max(span, (X[hand->fingers[a].tip_link] * hand->fingers[a].p_LT -

@@ -103,7 +103,8 @@ class ArticulatedHand {
   /// How far the pre-grasp backs the palm off along its approach (m).
   double retreat{0.05};
   /// Link pairs (a < b) checked against each other: not parent and child (nor joined by fixed
-  /// joints to a parent or child), and apart in the preshape.
+  /// joints to a parent or child), apart in the preshape, and apart in at least half of 512
+  /// seeded random postures (MoveIt's rule for coarse collision bodies that always overlap).
   std::vector<std::pair<int, int>> self_collision_pairs;
 
   int num_variables() const { return static_cast<int>(variables.size()); }

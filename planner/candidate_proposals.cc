@@ -64,7 +64,12 @@ Proposals ProposeCandidates(const PlacementContext& ctx, const ProposalSettings&
   if (hand.fingers >= 3) {
     const std::vector<ContactSet> pairs = balanced_subsets(2);
     if (hand.fingers == 3) families.push_back(MergeParallelPairs(ctx.sites, pairs, hand, settings.spacing, options));
-    if (hand.fingers == 4) families.push_back(CombineSets(ctx.sites, pairs, pairs, hand, options));
+    if (hand.fingers == 4) {
+      families.push_back(CombineSets(ctx.sites, pairs, pairs, hand, options));
+      // For a real hand only (fingers against a thumb): ideal fingertips rank pairs of pairs
+      // above these, and their plans stay as they were.
+      if (hand.articulated) families.push_back(ThreeAgainstOne(ctx.sites, pairs, hand, settings.spacing, options));
+    }
     if (hand.fingers == 5) families.push_back(CombineSets(ctx.sites, pairs, balanced_subsets(3), hand, options));
   }
   Proposals out;

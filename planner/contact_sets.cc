@@ -291,6 +291,78 @@ std::vector<ContactSet> MergeParallelPairs(const std::vector<ContactSite>& sites
   return sets;
 }
 
+std::vector<ContactSet> ThreeAgainstOne(const std::vector<ContactSite>& sites, const std::vector<ContactSet>& pairs,
+                                        const HandModel& hand, double search_radius, const ProposalOptions& options) {
+  std::vector<ContactSet> sets;
+  std::vector<int> usable;
+  for (int i = 0; i < static_cast<int>(sites.size()); ++i)
+    if (sites[i].usable()) usable.push_back(i);
+  Eigen::MatrixX3d points(usable.size(), 3);
+  for (std::size_t k = 0; k < usable.size(); ++k) points.row(k) = sites[usable[k]].p_OC.transpose();
+  const geometry::PointGrid grid(points, search_radius);
+  const double cos_loose = std::cos(options.proposal_tilt);
+  auto centre = [&](int i) { return hand.FingertipCentre(sites[i].p_OC, sites[i].nhat_C); };
+  // Each pair in both orientations: (near, far); the near sites of three pairs on nearly
+  // parallel lines, within a hand's reach of each other, press against one far site.
+  std::vector<std::array<int, 2>> oriented;
+  for (const ContactSet& p : pairs) {
+    oriented.push_back({p.site[0], p.site[1]});
+    oriented.push_back({p.site[1], p.site[0]});
+  }
+  Eigen::MatrixX3d near(oriented.size(), 3);
+  for (std::size_t k = 0; k < oriented.size(); ++k) near.row(k) = sites[oriented[k][0]].p_OC.transpose();
+  const double reach = 3 * hand.min_tip_spacing();
+  const geometry::PointGrid near_grid(near, reach);
+  std::mt19937_64 rng(options.seed + 5);
+  const long limit = 2 * options.max_proposals;
+  constexpr int kTriplesPerPair = 6;
+  for (std::size_t i = 0; i < oriented.size() && static_cast<long>(sets.size()) < limit; ++i) {
+    const auto [a1, b1] = oriented[i];
+    std::vector<int> neighbours;  // later pairs on a parallel near side, compatible with a1
+    near_grid.ForEachWithin(sites[a1].p_OC, reach, [&](int k, double) {
+      if (k <= static_cast<int>(i)) return;
+      const auto [a, b] = oriented[k];
+      if (a == a1 || a == b1 || b == a1 || b == b1) return;
+      if (sites[a].nhat_C.dot(sites[a1].nhat_C) < cos_loose) return;
+      if (CentresCompatible(centre(a), centre(a1), hand)) neighbours.push_back(k);
+    });
+    std::sort(neighbours.begin(), neighbours.end());
+    if (neighbours.size() < 2) continue;
+    std::uniform_int_distribution<std::size_t> pick(0, neighbours.size() - 1);
+    for (int t = 0; t < kTriplesPerPair; ++t) {
+      std::size_t j = pick(rng), l = pick(rng);
+      if (j == l) continue;
+      const auto [a2, b2] = oriented[neighbours[j]];
+      const auto [a3, b3] = oriented[neighbours[l]];
+      if (a2 == a3 || a2 == b3 || b2 == a3 || b2 == b3) continue;
+      if (!CentresCompatible(centre(a2), centre(a3), hand)) continue;
+      const Eigen::Vector3d mid = (sites[b1].p_OC + sites[b2].p_OC + sites[b3].p_OC) / 3;
+      const Eigen::Vector3d& n_far = sites[b1].nhat_C;
+      int best = -1;
+      double best_d2 = 1e300;
+      grid.ForEachWithin(mid, search_radius, [&](int k, double d2) {
+        const int s = usable[k];
+        if (d2 < best_d2 && sites[s].nhat_C.dot(n_far) >= cos_loose) {
+          best = s;
+          best_d2 = d2;
+        }
+      });
+      if (best < 0 || best == a1 || best == a2 || best == a3) continue;
+      if (!CentresCompatible(centre(best), centre(a1), hand) || !CentresCompatible(centre(best), centre(a2), hand) ||
+          !CentresCompatible(centre(best), centre(a3), hand))
+        continue;
+      ContactSet set;
+      set.site = {a1, a2, a3, best, -1};
+      std::sort(set.site.begin(), set.site.begin() + 4);
+      set.size = 4;
+      set.family = CandidateFamily::kThreeAgainstOne;
+      sets.push_back(set);
+    }
+  }
+  SortUniqueShuffle(&sets, options.max_proposals, options.seed + 6);
+  return sets;
+}
+
 const char* ToString(FingerConflict conflict) {
   switch (conflict) {
     case FingerConflict::kFits: return "fits";

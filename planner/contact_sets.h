@@ -71,6 +71,14 @@ std::vector<ContactSet> MergeParallelPairs(const std::vector<ContactSite>& sites
                                            const std::vector<ContactSet>& pairs, const HandModel& hand,
                                            double search_radius, const ProposalOptions& options);
 
+/// Four-finger sets of three fingers against one (a hand's fingers against its thumb): for
+/// three balanced antipodal pairs (a_k, b_k) on nearly parallel lines whose near sites lie
+/// within three spacings of each other, {a1, a2, a3, m} with m the usable site nearest the
+/// centroid of the b_k facing like them (within `search_radius` m); up to 6 seeded triples
+/// per pair. Unique, seeded order.
+std::vector<ContactSet> ThreeAgainstOne(const std::vector<ContactSite>& sites, const std::vector<ContactSet>& pairs,
+                                        const HandModel& hand, double search_radius, const ProposalOptions& options);
+
 /// Why a hand's fingers do not fit a placement; kFits when they do.
 enum class FingerConflict { kFits, kSpanExceeded, kTooClose, kFingersCollide };
 const char* ToString(FingerConflict conflict);

@@ -35,6 +35,7 @@ const char* ToString(CandidateFamily family) {
     case CandidateFamily::kPairOfPairs: return "pair_of_pairs";
     case CandidateFamily::kPairAndTriple: return "pair_and_triple";
     case CandidateFamily::kTwoAgainstOne: return "two_against_one";
+    case CandidateFamily::kThreeAgainstOne: return "three_against_one";
   }
   return "unknown";
 }

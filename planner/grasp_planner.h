@@ -85,6 +85,7 @@ enum class CandidateFamily {
   kPairOfPairs,  ///< two antipodal pairs.
   kPairAndTriple,///< an antipodal pair and a concurrent triple.
   kTwoAgainstOne,///< two fingers on parallel normals against one between them.
+  kThreeAgainstOne,///< three fingers on parallel normals against one (a thumb) between them.
 };
 const char* ToString(CandidateFamily family);
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <stdexcept>
@@ -95,6 +96,18 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
     if (ranked.ranks[a].value != ranked.ranks[b].value) return ranked.ranks[a].value > ranked.ranks[b].value;
     return ranked.accepted[a] < ranked.accepted[b];
   });
+  if (ctx.hand.articulated) {
+    // A real hand reaches only some families' sets (three fingers against a thumb, say, but
+    // seldom two pairs from four sides): the families take turns, each in rank order, so that
+    // the placement budget (kMaxPlaced) is not spent on one family the hand cannot pose.
+    std::map<CandidateFamily, std::vector<long>> by_family;
+    for (long k : order) by_family[ranked.accepted[k].family].push_back(k);
+    std::vector<long> turns;
+    for (std::size_t round = 0; turns.size() < order.size(); ++round)
+      for (const auto& [family, list] : by_family)
+        if (round < list.size()) turns.push_back(list[round]);
+    order = std::move(turns);
+  }
   Selection out;
   std::vector<std::vector<Eigen::Vector3d>> chosen;  // contact points of the grasps in `out`
   const std::size_t top_k = static_cast<std::size_t>(settings.top_k);

@@ -126,6 +126,40 @@ TEST(ContactSetsTest, TwoParallelPairsGiveTwoFingersAgainstOne) {
   EXPECT_TRUE(MergeParallelPairs(far, {Pair(0, 1), Pair(2, 3)}, HandModel{}, 0.01, options).empty());
 }
 
+TEST(ContactSetsTest, ThreeParallelPairsGiveThreeFingersAgainstOne) {
+  // A slab 40 mm thick: three near sites in a triangle on x = +0.02 (pairs with far sites on
+  // x = -0.02), and one far site m at the centroid of the far sites.
+  std::vector<ContactSite> sites;
+  auto add = [&](double x, double y, double z) {
+    ContactSite s;
+    s.p_OC = Vector3d(x, y, z);
+    s.nhat_C = Vector3d(x > 0 ? 1 : -1, 0, 0);
+    s.link_axis = s.nhat_C;
+    s.d1_C = Vector3d::UnitY();
+    sites.push_back(s);
+  };
+  const double corner[3][2] = {{0.03, 0.0}, {-0.03, 0.02}, {-0.03, -0.02}};
+  for (const auto& c : corner) {
+    add(0.02, c[0], c[1]);
+    add(-0.02, c[0], c[1]);
+  }
+  add(-0.02, -0.01, 0.0);  // 6: m, at the far sites' centroid
+  ProposalOptions options;
+  options.fingers = 4;
+  const std::vector<ContactSet> pairs{Pair(0, 1), Pair(2, 3), Pair(4, 5)};
+  const std::vector<ContactSet> sets = ThreeAgainstOne(sites, pairs, HandModel{}, 0.01, options);
+  ASSERT_FALSE(sets.empty());
+  for (const ContactSet& set : sets) {
+    EXPECT_EQ(set.size, 4);
+    EXPECT_EQ(set.family, CandidateFamily::kThreeAgainstOne);
+    EXPECT_EQ(set.site, (std::array<int, 5>{0, 2, 4, 6, -1}));
+  }
+  // With m 15 mm off the centroid there is none.
+  std::vector<ContactSite> far = sites;
+  far[6].p_OC.z() = 0.015;
+  EXPECT_TRUE(ThreeAgainstOne(far, pairs, HandModel{}, 0.01, options).empty());
+}
+
 TEST(ContactSetsTest, TwoBalancedPairsSumToFourFingers) {
   const std::vector<ContactSite> sites = SlabSites();
   ProposalOptions options;
