@@ -87,6 +87,10 @@ bool ClearanceChecker::LinkHits(const Eigen::Vector3d& c_O, const Eigen::Vector3
   return Collide(capsule, *fcl_->object);
 }
 
+bool ClearanceChecker::BodyHits(const CollisionShape& body, const Eigen::Isometry3d& X_OS) const {
+  return Collide(fcl::CollisionObjectd(body.impl().fcl, fcl::Transform3d(X_OS.matrix())), *fcl_->object);
+}
+
 std::vector<Eigen::Vector3d> ClearanceChecker::BodyContacts(const CollisionShape& body, const Eigen::Isometry3d& X_OS,
                                                               int max_contacts) const {
   const fcl::CollisionObjectd shape(body.impl().fcl, fcl::Transform3d(X_OS.matrix()));

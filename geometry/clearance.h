@@ -44,6 +44,9 @@ class ClearanceChecker {
   /// its own fingertip once FingertipPenetrates() is false.
   bool LinkHits(const Eigen::Vector3d& c_O, const Eigen::Vector3d& approach, double radius, double length) const;
 
+  /// Does a posed body (X_OS its frame's pose in O) touch or cut the object?
+  bool BodyHits(const CollisionShape& body, const Eigen::Isometry3d& X_OS) const;
+
   /// Where a posed body (a hand link, X_OS its frame's pose in O) touches or cuts the object:
   /// up to max_contacts (> 0) points of contact (m, in O), none when they are apart.
   std::vector<Eigen::Vector3d> BodyContacts(const CollisionShape& body, const Eigen::Isometry3d& X_OS,

@@ -428,6 +428,9 @@ std::shared_ptr<const ArticulatedHand> LoadUrdfHand(const UrdfHandSpec& spec) {
   const urdf::ModelInterfaceSharedPtr model = ParseUrdf(spec.urdf_path);
   BuildTree(*model, spec.urdf_path, hand.get());
   AssignVariables(*model, spec, file, hand.get());
+  if (hand->num_variables() > kMaxHandVariables)
+    Fail(file, "the hand has " + std::to_string(hand->num_variables()) + " independent joints; at most " +
+                   std::to_string(kMaxHandVariables) + " are supported");
   hand->palm_link = FindLink(*hand, spec.palm_link, file, "palm_link");
   for (int link = hand->palm_link; hand->links[link].parent_joint >= 0;) {
     const HandJoint& j = hand->joints[hand->links[link].parent_joint];

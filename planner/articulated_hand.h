@@ -19,6 +19,10 @@
 
 namespace grasp::planner {
 
+/// The most independent joint variables a hand may have (the reach's matrices are bounded
+/// by it; a Shadow hand has 24 joints, 20 independent).
+inline constexpr int kMaxHandVariables = 34;
+
 enum class JointType { kFixed, kRevolute, kContinuous, kPrismatic };
 
 /// One URDF joint. The child link's frame is the joint frame moved by q: X_PC(q) = X_PJ ·

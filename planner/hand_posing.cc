@@ -30,6 +30,15 @@ constexpr double kAngleWeight = 0.02;
 constexpr double kPadUsableFraction = 0.8;
 constexpr int kMaxIterations = 80;
 
+/// The reach's matrices, with sizes bounded so that they live on the stack and Eigen uses
+/// its small-matrix kernels: at most 5 fingers × 5 residuals, 6 + kMaxHandVariables columns.
+using ResidualVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 25, 1>;
+using ReachJacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 25, 6 + kMaxHandVariables>;
+using NormalMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6 + kMaxHandVariables, 6 + kMaxHandVariables>;
+using StepVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6 + kMaxHandVariables, 1>;
+using RowBlock = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 6 + kMaxHandVariables>;
+
 /// One reach problem: the hand, the contacts, and which finger takes each.
 class Reach {
  public:
@@ -41,8 +50,8 @@ class Reach {
 
   /// The residual r (m) at (X_OB, x), and with J its Jacobian over (ω, v, x): the palm
   /// perturbed as X_OB ← (Rot(ω) about X_OB's origin, then + v) X_OB.
-  void Evaluate(const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& x, Eigen::VectorXd* r,
-                Eigen::MatrixXd* J) const {
+  void Evaluate(const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& x, ResidualVector* r,
+                ReachJacobian* J) const {
     hand_.LinkPoses(x, &X_BL_);
     r->setZero(rows_);
     if (J) J->setZero(rows_, cols_);
@@ -56,8 +65,8 @@ class Reach {
       const Eigen::Vector3d p_B = X_BL * f.p_LT;
       const Eigen::Vector3d p = X_OB * p_B;
       // d(point)/d(variables) and d(direction)/d(variables) through the finger's joints.
-      auto joint_columns = [&](const Eigen::Vector3d& point_B, const Eigen::Vector3d* dir_B, Eigen::MatrixXd* Jp,
-                               Eigen::MatrixXd* Jd) {
+      auto joint_columns = [&](const Eigen::Vector3d& point_B, const Eigen::Vector3d* dir_B, RowBlock* Jp,
+                               RowBlock* Jd) {
         for (int j : f.joints) {
           const HandJoint& joint = hand_.joints[j];
           if (joint.variable < 0) continue;
@@ -76,7 +85,7 @@ class Reach {
         if (J) {
           J->block<3, 3>(row, 0) = -Skew(p - c);
           J->block<3, 3>(row, 3).setIdentity();
-          Eigen::MatrixXd Jx = Eigen::MatrixXd::Zero(3, hand_.num_variables());
+          RowBlock Jx = RowBlock::Zero(3, hand_.num_variables());
           joint_columns(p_B, nullptr, &Jx, nullptr);
           J->block(row, 6, 3, hand_.num_variables()) = Jx;
         }
@@ -103,15 +112,15 @@ class Reach {
       if (J) {
         const int n = hand_.num_variables();
         // Palm: dp = ω × (p - c) + v, d(dir) = ω × dir.
-        Eigen::MatrixXd Jp = Eigen::MatrixXd::Zero(3, cols_), Jm = Eigen::MatrixXd::Zero(3, cols_),
-                        Ju = Eigen::MatrixXd::Zero(3, cols_), Jw = Eigen::MatrixXd::Zero(3, cols_);
+        RowBlock Jp = RowBlock::Zero(3, cols_), Jm = RowBlock::Zero(3, cols_), Ju = RowBlock::Zero(3, cols_),
+                 Jw = RowBlock::Zero(3, cols_);
         Jp.block<3, 3>(0, 0) = -Skew(p - c);
         Jp.block<3, 3>(0, 3).setIdentity();
         Jm.block<3, 3>(0, 0) = -Skew(m);
         Ju.block<3, 3>(0, 0) = -Skew(u);
         Jw.block<3, 3>(0, 0) = -Skew(w);
-        Eigen::MatrixXd Jpx = Eigen::MatrixXd::Zero(3, n), Jmx = Eigen::MatrixXd::Zero(3, n),
-                        Jux = Eigen::MatrixXd::Zero(3, n), Jwx = Eigen::MatrixXd::Zero(3, n), unused(3, n);
+        RowBlock Jpx = RowBlock::Zero(3, n), Jmx = RowBlock::Zero(3, n), Jux = RowBlock::Zero(3, n),
+                 Jwx = RowBlock::Zero(3, n), unused(3, n);
         joint_columns(p_B, &m_B, &Jpx, &Jmx);
         unused.setZero();
         joint_columns(p_B, &u_B, &unused, &Jux);
@@ -134,18 +143,19 @@ class Reach {
   /// Projected Levenberg–Marquardt from (X_OB, x); true when every residual is within the
   /// tolerances (and each pad faces its contact).
   bool Solve(Eigen::Isometry3d* X_OB, Eigen::VectorXd* x) const {
-    Eigen::VectorXd r, r_try;
-    Eigen::MatrixXd J;
+    ResidualVector r, r_try;
+    ReachJacobian J;
     *x = hand_.Clamp(*x);
     Evaluate(*X_OB, *x, &r, &J);
     double cost = r.squaredNorm();
     double lambda = 1e-3;
     for (int it = 0; it < kMaxIterations && !Converged(r); ++it) {
-      const Eigen::MatrixXd A = J.transpose() * J;
-      const Eigen::VectorXd g = J.transpose() * r;
-      Eigen::MatrixXd M = A;
-      M.diagonal() += lambda * A.diagonal() + Eigen::VectorXd::Constant(cols_, 1e-9);
-      const Eigen::VectorXd delta = M.ldlt().solve(-g);
+      NormalMatrix A(cols_, cols_);
+      A.noalias() = J.transpose().lazyProduct(J);
+      const StepVector g = J.transpose().lazyProduct(r);
+      NormalMatrix M = A;
+      M.diagonal() += lambda * A.diagonal() + StepVector::Constant(cols_, 1e-9);
+      const StepVector delta = M.ldlt().solve(-g);
       if (!delta.allFinite()) return false;
       Eigen::Isometry3d X_try = *X_OB;
       const Eigen::Vector3d omega = delta.head<3>();
@@ -181,7 +191,7 @@ class Reach {
   /// Every fingertip on its target, but a pad whose normal could not be made exactly
   /// opposite the contact's (two pads on normals that are not quite parallel): accepted up
   /// to kPadMaxTilt.
-  bool Acceptable(const Eigen::VectorXd& r) const {
+  bool Acceptable(const ResidualVector& r) const {
     int row = 0;
     for (std::size_t i = 0; i < contacts_.size(); ++i) {
       if (hand_.fingers[finger_[i]].kind == TipKind::kSphere) {
@@ -197,7 +207,7 @@ class Reach {
     return true;
   }
 
-  bool Converged(const Eigen::VectorXd& r) const {
+  bool Converged(const ResidualVector& r) const {
     int row = 0;
     for (std::size_t i = 0; i < contacts_.size(); ++i) {
       if (hand_.fingers[finger_[i]].kind == TipKind::kSphere) {
@@ -329,9 +339,11 @@ std::optional<CandidateRejection> Collides(const PosingContext& ctx, const std::
   for (std::size_t l = 0; l < hand.links.size(); ++l) {
     const int c = contact_of_body[hand.RigidParentOf(static_cast<int>(l))];
     for (const LinkBody& body : hand.links[l].bodies) {
+      if (c < 0) {  // a yes/no answer is enough
+        if (ctx.object.BodyHits(body.shape, X_OB * X_BL[l] * body.X_LS)) return CandidateRejection::kHandHitsObject;
+        continue;
+      }
       const std::vector<Eigen::Vector3d> points = ctx.object.BodyContacts(body.shape, X_OB * X_BL[l] * body.X_LS, 16);
-      if (points.empty()) continue;
-      if (c < 0) return CandidateRejection::kHandHitsObject;
       const Finger& f = hand.fingers[finger[c]];
       const double zone = f.kind == TipKind::kSphere ? 1.5 * f.radius : f.half_extent.norm() + f.radius;
       for (const Eigen::Vector3d& p : points)
@@ -414,6 +426,17 @@ std::vector<PosedLinkMesh> PosedHandMeshes(const ArticulatedHand& hand, const Ha
 }  // namespace grasp::planner
 
 namespace grasp::planner::internal {
+
+void ReachResidual(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts,
+                   const std::vector<int>& finger, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& x,
+                   Eigen::VectorXd* r, Eigen::MatrixXd* J) {
+  const Reach reach(hand, contacts, finger);
+  ResidualVector residual;
+  ReachJacobian jacobian;
+  reach.Evaluate(X_OB, x, &residual, J ? &jacobian : nullptr);
+  *r = residual;
+  if (J) *J = jacobian;
+}
 
 std::optional<CandidateRejection> PoseHand(const std::vector<stability::Contact>& contacts, const PosingContext& ctx,
                                            HandPosture* out) {

@@ -68,6 +68,16 @@ inline constexpr double kPadAngleTolerance = 1e-3;
 /// planner's own normal tilt, GraspPlanRequest::max_normal_tilt_deg).
 inline constexpr double kPadMaxTilt = 2.5 * M_PI / 180;
 
+/// The reach's residual r at (X_OB, x) for fingers `finger` (one per contact), and its
+/// Jacobian J over (ω, v, x): the palm perturbed as X_OB ← (Rot(ω) about X_OB's origin, then
+/// translated by v) X_OB, the variables by x. Per sphere 3 rows (tip centre − target, m); per
+/// pad 5: its plane's distance to the contact (m), its normal's components along two
+/// tangents of the contact (times a 0.02 m weight), and how far the contact lies beyond 80 %
+/// of the pad's half extents. What the solver drives to zero; exposed for the tests.
+void ReachResidual(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts,
+                   const std::vector<int>& finger, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& x,
+                   Eigen::VectorXd* r, Eigen::MatrixXd* J);
+
 /// Poses the hand on `contacts` (a placed grasp, m, in O): for each of several starts (palm
 /// directions from the contacts' plane and the object's reference point, rolls about it,
 /// the preshape, fingers assigned to contacts by least distance), a projected

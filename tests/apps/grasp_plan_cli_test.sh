@@ -281,4 +281,53 @@ else
   fail "open mesh label: $(head -3 "$tmp/out")"
 fi
 
+# A real hand (docs/hands.md): palm pose, joints, torques, pre-grasp per grasp; the grasp
+# fed back to grasp-stability gives its numbers; world poses with --object-pose; the posed
+# hand in the exported scene.
+printf '{"rotation": [0,-1,0, 1,0,0, 0,0,1], "translation": [0.5, 0, 0.8]}' >"$tmp/pose.json"
+if [ "$(run "$mesh" --hand "$src/hands/barrett_bh282/hand.json" --top 2 --candidates 3000 -o "$tmp/hand.json" \
+        --object-pose "$tmp/pose.json" --export-scene "$tmp/hand.obj")" -ne 2 ] \
+   && jq -e '(.grasps | length) > 0 and (.grasps[0].hand_pose.rotation | length) == 9
+             and (.grasps[0].joint_positions | length) == 8 and (.grasps[0].joint_torques | length) == 8
+             and (.grasps[0].finger_links | length) == 3 and (.grasps[0].pregrasp_joint_positions | length) == 8
+             and .hand.palm_link == "bh_base_link" and .object_pose.translation == [0.5, 0, 0.8]
+             and (.grasps[0].world.hand_pose.translation[2] - (.grasps[0].hand_pose.translation[2] + 0.8) | fabs) < 1e-12' \
+        "$tmp/hand.json" >/dev/null \
+   && grep -q "^g grasp1_bh_finger_13_link" "$tmp/hand.obj"; then
+  ok
+else
+  fail "URDF hand: $(cat "$tmp/err")"
+fi
+jq ".grasps[0] | {reference_point, characteristic_length, contacts}" "$tmp/hand.json" >"$tmp/hg.json"
+if "$stability" --json "$tmp/hg.json" >"$tmp/hs.json" 2>"$tmp/err" \
+   && jq -e --slurpfile s "$tmp/hs.json" '.grasps[0].frictionless.ranking_value == $s[0].frictionless.ranking_value' \
+        "$tmp/hand.json" >/dev/null; then
+  ok
+else
+  fail "URDF hand grasp fed back: $(cat "$tmp/err")"
+fi
+# Flags that a URDF hand does not take, a bad pose file, a hand file naming a missing link:
+# exit 2, the flag, file or field named, no output.
+if [ "$(run "$mesh" --hand "$src/hands/franka_hand/hand.json" --fingers 3 -o "$tmp/x.json")" -eq 2 ] \
+   && grep -q -- "--fingers does not apply to a URDF hand" "$tmp/err" && [ ! -e "$tmp/x.json" ]; then
+  ok
+else
+  fail "--fingers with a URDF hand: $(cat "$tmp/err")"
+fi
+printf '{"rotation": [1,0,0, 0,1,0, 0,0,2], "translation": [0, 0, 0]}' >"$tmp/badpose.json"
+if [ "$(run "$mesh" --hand "$src/hands/franka_hand/hand.json" --object-pose "$tmp/badpose.json" -o "$tmp/x.json")" -eq 2 ] \
+   && grep -q "badpose.json: rotation: is not a rotation" "$tmp/err" && [ ! -e "$tmp/x.json" ]; then
+  ok
+else
+  fail "bad --object-pose: $(cat "$tmp/err")"
+fi
+mkdir -p "$tmp/badhand" && cp -r "$src/hands/franka_hand/franka_hand.urdf" "$src/hands/franka_hand/meshes" "$tmp/badhand/"
+jq '.palm_link = "no_such_link"' "$src/hands/franka_hand/hand.json" >"$tmp/badhand/hand.json"
+if [ "$(run "$mesh" --hand "$tmp/badhand/hand.json" -o "$tmp/x.json")" -eq 2 ] \
+   && grep -q "palm_link = 'no_such_link': no such link" "$tmp/err" && [ ! -e "$tmp/x.json" ]; then
+  ok
+else
+  fail "bad hand file: $(cat "$tmp/err")"
+fi
+
 finish

@@ -11,6 +11,10 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
+  // A URDF hand file names files to read (the URDF, its meshes): that is file loading, not
+  // this reader's text, and a path the fuzzer makes up could name a device. Fingertip hands only.
+  const nlohmann::json probe = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (probe.is_object() && probe.contains("urdf")) return 0;
   grasp::planner::HandModel hand;
   try {
     hand = grasp::io::ParseHandJson(text, "fuzz-hand.json");

@@ -164,6 +164,68 @@ TEST(UrdfHandTest, ForwardKinematicsAgreesWithAnIndependentWalk) {
   }
 }
 
+TEST(UrdfHandTest, TheReachJacobianIsTheDerivativeOfItsResidual) {
+  // Central differences of the residual, palm perturbed as the solver does (rotation about the
+  // palm origin, then a translation), joints one variable at a time; contacts chosen where no
+  // pad hinge switches within the step.
+  for (const char* name : kHands) {
+    const HandModel hand = LoadHand(name);
+    const ArticulatedHand& a = *hand.articulated;
+    std::vector<stability::Contact> contacts(a.fingers.size());
+    std::vector<int> finger(a.fingers.size());
+    std::vector<Eigen::Isometry3d> X;
+    const Eigen::VectorXd x0 = a.preshape;
+    a.LinkPoses(x0, &X);
+    Eigen::Isometry3d X_OB = Eigen::Isometry3d::Identity();
+    X_OB.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    X_OB.translation() << 0.01, -0.02, 0.03;
+    for (std::size_t i = 0; i < a.fingers.size(); ++i) {
+      finger[i] = static_cast<int>(i);
+      const Finger& f = a.fingers[i];
+      // A contact near the tip (for a pad, beyond the edge of its usable part, so that the
+      // hinge rows are active), with a normal turned from the tip's: residuals off zero.
+      const Eigen::Vector3d offset = f.kind == TipKind::kPad
+                                         ? Eigen::Vector3d((f.half_extent[0] + 0.003) * f.u_L + 0.001 * f.n_L)
+                                         : Eigen::Vector3d(0.002, -0.001, 0.003);
+      const Eigen::Vector3d p = X_OB * X[f.tip_link] * (f.p_LT + offset);
+      const Eigen::Vector3d n = (X_OB.linear() * X[f.tip_link].linear() *
+                                 (f.kind == TipKind::kPad ? Eigen::Vector3d(-f.n_L) : Eigen::Vector3d(f.n_L)) +
+                                 Eigen::Vector3d(0.1, 0.05, -0.08))
+                                    .normalized();
+      contacts[i].p_OC = p;
+      contacts[i].nhat_C = n;
+    }
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    internal::ReachResidual(a, contacts, finger, X_OB, x0, &r, &J);
+    EXPECT_GT(r.cwiseAbs().maxCoeff(), 1e-4) << name << ": the residuals are off zero";
+    if (a.fingers[0].kind == TipKind::kPad) {
+      EXPECT_NE(r[3], 0) << name << ": the pad hinge is active";
+    }
+    const double h = 1e-6;
+    for (int c = 0; c < J.cols(); ++c) {
+      Eigen::Isometry3d Xp = X_OB, Xm = X_OB;
+      Eigen::VectorXd xp = x0, xm = x0;
+      if (c < 3) {
+        Xp.linear() = Eigen::AngleAxisd(h, Eigen::Vector3d::Unit(c)) * X_OB.linear();
+        Xm.linear() = Eigen::AngleAxisd(-h, Eigen::Vector3d::Unit(c)) * X_OB.linear();
+      } else if (c < 6) {
+        Xp.translation()[c - 3] += h;
+        Xm.translation()[c - 3] -= h;
+      } else {
+        xp[c - 6] += h;
+        xm[c - 6] -= h;
+      }
+      Eigen::VectorXd rp, rm;
+      internal::ReachResidual(a, contacts, finger, Xp, xp, &rp, nullptr);
+      internal::ReachResidual(a, contacts, finger, Xm, xm, &rm, nullptr);
+      const Eigen::VectorXd numeric = (rp - rm) / (2 * h);
+      EXPECT_LT((numeric - J.col(c)).cwiseAbs().maxCoeff(), 1e-7 * std::max(1.0, numeric.cwiseAbs().maxCoeff()))
+          << name << " column " << c << "\nnumeric " << numeric.transpose() << "\nclosed  " << J.col(c).transpose();
+    }
+  }
+}
+
 TEST(UrdfHandTest, AllegroIndexFlexionMovesTheTipAsDocumented) {
   // shared/hands/README.md: joint_1.0..3.0 = 0.8 moves link_3.0_tip from (0, 0.055, 0.133)
   // to (0.095, 0.046, 0.032).
