@@ -6,23 +6,31 @@ plan of the same mesh (median and range of the per-mesh ratios)."""
 import glob, json, os, statistics, sys
 
 out = sys.argv[1]
+def StableCount(plan, want, any_stable):
+    """Recommended grasps stable by `want` (or, with any_stable, by either criterion), and
+    those stable by either."""
+    stable = with_friction = 0
+    for ref in plan["recommended"]:
+        g = plan[ref["list"]][ref["rank"] - 1]
+        # The verdict the ranking reads: for two fingers, apart from the spin about their line.
+        verdict = g["verdict_excluding_spin"] if g.get("spin_mode") and g.get("verdict_excluding_spin") else g["verdict"]
+        stable += verdict == want or (any_stable and verdict.startswith("stable"))
+        with_friction += verdict.startswith("stable")
+    return stable, with_friction
+
+
 HAND_REASONS = {"hand_unreachable", "hand_self_collision", "hand_below_table", "hand_hits_object",
                 "hand_effort_limit", "hand_pregrasp_blocked"}
 hands = ["allegro_right", "barrett_bh282", "robotiq_3f", "franka_hand"]
 for hand in hands:
     plans = sorted(glob.glob(os.path.join(out, "*__%s.json" % hand)))
     good, good_with_friction, ratios, statuses, rejected, times, counts = 0, 0, [], {}, {}, [], []
+    baseline_good = 0
     for path in plans:
         p = json.load(open(path))
         tips = json.load(open(path.replace(".json", ".tips.json")))
         want = "stable with friction" if hand == "franka_hand" else "stable with or without friction"
-        stable = with_friction = 0
-        for ref in p["recommended"]:
-            g = p[ref["list"]][ref["rank"] - 1]
-            # The verdict the ranking reads: for two fingers, apart from the spin about their line.
-            verdict = g["verdict_excluding_spin"] if g.get("spin_mode") and g.get("verdict_excluding_spin") else g["verdict"]
-            stable += verdict == want or (hand == "franka_hand" and verdict.startswith("stable"))
-            with_friction += verdict.startswith("stable")
+        stable, with_friction = StableCount(p, want, hand == "franka_hand")
         good += stable >= 10
         good_with_friction += with_friction >= 10
         counts.append(stable)
@@ -31,6 +39,7 @@ for hand in hands:
             for k, v in p["stats"][stats_key].items():
                 if k in HAND_REASONS:
                     rejected[k] = rejected.get(k, 0) + v
+        baseline_good += StableCount(tips, want, hand == "franka_hand")[0] >= 10
         t, t0 = p["stats"]["seconds"]["total"], tips["stats"]["seconds"]["total"]
         times.append(t)
         ratios.append(t / t0)
@@ -39,6 +48,7 @@ for hand in hands:
     print("%s: %d meshes; %d with >= 10 distinct stable grasps (%d counting those stable with friction only); "
           "statuses %s" % (hand, len(plans), good, good_with_friction, statuses))
     print("  stable grasps per mesh (sorted): %s" % sorted(counts))
+    print("  the fingertip-only plans of the same meshes: %d with >= 10 stable" % baseline_good)
     print("  hand rejections: %s" % dict(sorted(rejected.items())))
     print("  plan time / fingertip-only plan: median %.2fx (range %.2f-%.2fx); hand plan median %.2f s" %
           (statistics.median(ratios), min(ratios), max(ratios), statistics.median(times)))

@@ -239,25 +239,70 @@ std::vector<ContactSet> CombineSets(const std::vector<ContactSite>& sites, const
   return sets;
 }
 
-std::vector<ContactSet> MergeParallelPairs(const std::vector<ContactSite>& sites,
-                                           const std::vector<ContactSet>& pairs, const HandModel& hand,
-                                           double search_radius, const ProposalOptions& options) {
-  std::vector<ContactSet> sets;
-  std::vector<int> usable;
-  for (int i = 0; i < static_cast<int>(sites.size()); ++i)
-    if (sites[i].usable()) usable.push_back(i);
-  Eigen::MatrixX3d points(usable.size(), 3);
-  for (std::size_t k = 0; k < usable.size(); ++k) points.row(k) = sites[usable[k]].p_OC.transpose();
-  const geometry::PointGrid grid(points, search_radius);
-  const double cos_loose = std::cos(options.proposal_tilt);
-  auto centre = [&](int i) { return hand.FingertipCentre(sites[i].p_OC, sites[i].nhat_C); };
-  const long limit = 2 * options.max_proposals;
-  // Each pair in both orientations: (near, far).
+namespace {
+
+/// The usable site nearest a point among those facing a direction (within a loose tilt),
+/// within a search radius: the far contact of the "fingers against one" families.
+class FacingSiteFinder {
+ public:
+  FacingSiteFinder(const std::vector<ContactSite>& sites, double search_radius, double cos_loose)
+      : sites_(sites),
+        radius_(search_radius),
+        cos_loose_(cos_loose),
+        points_(UsablePoints(sites, &usable_)),
+        grid_(points_, search_radius) {}
+
+  /// The site index, or -1.
+  int Nearest(const Eigen::Vector3d& point, const Eigen::Vector3d& facing) const {
+    int best = -1;
+    double best_d2 = 1e300;
+    grid_.ForEachWithin(point, radius_, [&](int k, double d2) {
+      const int s = usable_[k];
+      if (d2 < best_d2 && sites_[s].nhat_C.dot(facing) >= cos_loose_) {
+        best = s;
+        best_d2 = d2;
+      }
+    });
+    return best;
+  }
+
+ private:
+  static Eigen::MatrixX3d UsablePoints(const std::vector<ContactSite>& sites, std::vector<int>* usable) {
+    for (int i = 0; i < static_cast<int>(sites.size()); ++i)
+      if (sites[i].usable()) usable->push_back(i);
+    Eigen::MatrixX3d points(usable->size(), 3);
+    for (std::size_t k = 0; k < usable->size(); ++k) points.row(k) = sites[(*usable)[k]].p_OC.transpose();
+    return points;
+  }
+
+  const std::vector<ContactSite>& sites_;
+  double radius_, cos_loose_;
+  std::vector<int> usable_;
+  Eigen::MatrixX3d points_;  // the grid refers to it
+  geometry::PointGrid grid_;
+};
+
+/// Each balanced pair in both orientations: (near, far).
+std::vector<std::array<int, 2>> OrientedPairs(const std::vector<ContactSet>& pairs) {
   std::vector<std::array<int, 2>> oriented;
   for (const ContactSet& p : pairs) {
     oriented.push_back({p.site[0], p.site[1]});
     oriented.push_back({p.site[1], p.site[0]});
   }
+  return oriented;
+}
+
+}  // namespace
+
+std::vector<ContactSet> MergeParallelPairs(const std::vector<ContactSite>& sites,
+                                           const std::vector<ContactSet>& pairs, const HandModel& hand,
+                                           double search_radius, const ProposalOptions& options) {
+  std::vector<ContactSet> sets;
+  const double cos_loose = std::cos(options.proposal_tilt);
+  const FacingSiteFinder far_site(sites, search_radius, cos_loose);
+  auto centre = [&](int i) { return hand.FingertipCentre(sites[i].p_OC, sites[i].nhat_C); };
+  const long limit = 2 * options.max_proposals;
+  const std::vector<std::array<int, 2>> oriented = OrientedPairs(pairs);
   for (std::size_t i = 0; i < oriented.size() && static_cast<long>(sets.size()) < limit; ++i) {
     const auto [a1, b1] = oriented[i];
     for (std::size_t j = i + 1; j < oriented.size(); ++j) {
@@ -265,17 +310,7 @@ std::vector<ContactSet> MergeParallelPairs(const std::vector<ContactSite>& sites
       if (a1 == a2 || b1 == b2 || a1 == b2 || a2 == b1) continue;
       if (sites[a1].nhat_C.dot(sites[a2].nhat_C) < cos_loose) continue;
       if (!CentresCompatible(centre(a1), centre(a2), hand)) continue;
-      const Eigen::Vector3d mid = 0.5 * (sites[b1].p_OC + sites[b2].p_OC);
-      const Eigen::Vector3d& n_far = sites[b1].nhat_C;  // (a lambda may not capture b1 before C++20)
-      int best = -1;
-      double best_d2 = 1e300;
-      grid.ForEachWithin(mid, search_radius, [&](int k, double d2) {
-        const int s = usable[k];
-        if (d2 < best_d2 && sites[s].nhat_C.dot(n_far) >= cos_loose) {
-          best = s;
-          best_d2 = d2;
-        }
-      });
+      const int best = far_site.Nearest(0.5 * (sites[b1].p_OC + sites[b2].p_OC), sites[b1].nhat_C);
       if (best < 0 || best == a1 || best == a2) continue;
       if (!CentresCompatible(centre(best), centre(a1), hand) || !CentresCompatible(centre(best), centre(a2), hand))
         continue;
@@ -294,21 +329,12 @@ std::vector<ContactSet> MergeParallelPairs(const std::vector<ContactSite>& sites
 std::vector<ContactSet> ThreeAgainstOne(const std::vector<ContactSite>& sites, const std::vector<ContactSet>& pairs,
                                         const HandModel& hand, double search_radius, const ProposalOptions& options) {
   std::vector<ContactSet> sets;
-  std::vector<int> usable;
-  for (int i = 0; i < static_cast<int>(sites.size()); ++i)
-    if (sites[i].usable()) usable.push_back(i);
-  Eigen::MatrixX3d points(usable.size(), 3);
-  for (std::size_t k = 0; k < usable.size(); ++k) points.row(k) = sites[usable[k]].p_OC.transpose();
-  const geometry::PointGrid grid(points, search_radius);
   const double cos_loose = std::cos(options.proposal_tilt);
+  const FacingSiteFinder far_site(sites, search_radius, cos_loose);
   auto centre = [&](int i) { return hand.FingertipCentre(sites[i].p_OC, sites[i].nhat_C); };
-  // Each pair in both orientations: (near, far); the near sites of three pairs on nearly
-  // parallel lines, within a hand's reach of each other, press against one far site.
-  std::vector<std::array<int, 2>> oriented;
-  for (const ContactSet& p : pairs) {
-    oriented.push_back({p.site[0], p.site[1]});
-    oriented.push_back({p.site[1], p.site[0]});
-  }
+  // The near sites of three pairs on nearly parallel lines, within a hand's reach of each
+  // other, press against one far site.
+  const std::vector<std::array<int, 2>> oriented = OrientedPairs(pairs);
   Eigen::MatrixX3d near(oriented.size(), 3);
   for (std::size_t k = 0; k < oriented.size(); ++k) near.row(k) = sites[oriented[k][0]].p_OC.transpose();
   const double reach = 3 * hand.min_tip_spacing();
@@ -317,7 +343,8 @@ std::vector<ContactSet> ThreeAgainstOne(const std::vector<ContactSite>& sites, c
   const long limit = 2 * options.max_proposals;
   constexpr int kTriplesPerPair = 6;
   for (std::size_t i = 0; i < oriented.size() && static_cast<long>(sets.size()) < limit; ++i) {
-    const auto [a1, b1] = oriented[i];
+    // (plain ints: a lambda may not capture structured bindings before C++20)
+    const int a1 = oriented[i][0], b1 = oriented[i][1];
     std::vector<int> neighbours;  // later pairs on a parallel near side, compatible with a1
     near_grid.ForEachWithin(sites[a1].p_OC, reach, [&](int k, double) {
       if (k <= static_cast<int>(i)) return;
@@ -336,17 +363,7 @@ std::vector<ContactSet> ThreeAgainstOne(const std::vector<ContactSite>& sites, c
       const auto [a3, b3] = oriented[neighbours[l]];
       if (a2 == a3 || a2 == b3 || b2 == a3 || b2 == b3) continue;
       if (!CentresCompatible(centre(a2), centre(a3), hand)) continue;
-      const Eigen::Vector3d mid = (sites[b1].p_OC + sites[b2].p_OC + sites[b3].p_OC) / 3;
-      const Eigen::Vector3d& n_far = sites[b1].nhat_C;
-      int best = -1;
-      double best_d2 = 1e300;
-      grid.ForEachWithin(mid, search_radius, [&](int k, double d2) {
-        const int s = usable[k];
-        if (d2 < best_d2 && sites[s].nhat_C.dot(n_far) >= cos_loose) {
-          best = s;
-          best_d2 = d2;
-        }
-      });
+      const int best = far_site.Nearest((sites[b1].p_OC + sites[b2].p_OC + sites[b3].p_OC) / 3, sites[b1].nhat_C);
       if (best < 0 || best == a1 || best == a2 || best == a3) continue;
       if (!CentresCompatible(centre(best), centre(a1), hand) || !CentresCompatible(centre(best), centre(a2), hand) ||
           !CentresCompatible(centre(best), centre(a3), hand))

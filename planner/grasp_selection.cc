@@ -43,6 +43,11 @@ bool SeparatedFromAll(const std::vector<Eigen::Vector3d>& points, const std::vec
   return true;
 }
 
+bool IsPosingRejection(CandidateRejection r) {
+  return static_cast<int>(r) >= static_cast<int>(CandidateRejection::kHandUnreachable) &&
+         static_cast<int>(r) <= static_cast<int>(CandidateRejection::kHandPregraspBlocked);
+}
+
 /// One ranked candidate placed exactly.
 struct Placed {
   std::optional<CandidateRejection> rejection;
@@ -164,9 +169,11 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
   };
   // At most kMaxPlaced candidates are placed, however few distinct grasps they give (an object
   // whose candidates all lie within min_separation of each other).
-  const std::size_t limit = std::min(order.size(), static_cast<std::size_t>(kMaxPlaced));
+  const std::size_t limit =
+      std::min(order.size(), static_cast<std::size_t>(ctx.hand.articulated ? kMaxPlacedWithHand : kMaxPlaced));
   std::optional<geometry::SupportPlane> table;
   if (ctx.hand.table) table.emplace(ctx.hand.table->nhat, ctx.hand.table->offset);
+  std::size_t unposed_run = 0;  // placed candidates in a row the real hand could not pose
   for (std::size_t begin = 0; begin < limit && out.grasps.size() < top_k; begin += kSelectionPool) {
     const std::size_t end = std::min(limit, begin + kSelectionPool);
     std::vector<Placed> pool(end - begin);
@@ -176,15 +183,19 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
     for (std::size_t i = 0; i < pool.size(); ++i) {
       if (pool[i].rejection) {
         ++out.rejected[static_cast<int>(*pool[i].rejection)];
+        if (IsPosingRejection(*pool[i].rejection)) ++unposed_run;
       } else {
         block.push_back({order[begin + i], std::move(pool[i])});
+        unposed_run = 0;
       }
     }
     // Placing moves each contact by its projection onto the mesh plus at most a quarter of
     // the sliding reach, so the placed values differ from the ranked ones: the block is
     // sorted by them once it is complete.
     const std::vector<std::size_t> kept = distinct_in_block();
-    if (kept.size() >= static_cast<std::size_t>(kSelectionBlock) || end == limit) close_block(kept);
+    const bool give_up = unposed_run >= static_cast<std::size_t>(kMaxUnposedRun);
+    if (kept.size() >= static_cast<std::size_t>(kSelectionBlock) || end == limit || give_up) close_block(kept);
+    if (give_up) break;
   }
   // The full analysis of the chosen ones only (the force-range scan is the costly part).
   // The contacts were validated above, so nothing should throw here; should anything, it

@@ -34,6 +34,12 @@ inline constexpr int kSelectionBlock = 10;
 /// order, so the prefix property holds): an object whose candidates are all near-duplicates
 /// of a few would otherwise have every candidate placed.
 inline constexpr int kMaxPlaced = 1024;
+/// With a real hand most placed candidates are not reachable or collide when posed: more are
+/// placed before the list is given up.
+inline constexpr int kMaxPlacedWithHand = 4096;
+/// ... but a list is given up after this many placed candidates in a row that the hand cannot
+/// pose (a fixed point of the order too, so the prefix property holds).
+inline constexpr int kMaxUnposedRun = 1024;
 
 struct SelectionSettings {
   StiffnessModel model{StiffnessModel::kFrictionless};

@@ -188,17 +188,16 @@ class Reach {
   }
 
  private:
-  /// Every fingertip on its target, but a pad whose normal could not be made exactly
-  /// opposite the contact's (two pads on normals that are not quite parallel): accepted up
-  /// to kPadMaxTilt.
-  bool Acceptable(const ResidualVector& r) const {
+  /// Every fingertip on its target (kReachTolerance), each pad's normal within `pad_angle`
+  /// (rad) of the contact's opposite.
+  bool WithinTolerance(const ResidualVector& r, double pad_angle) const {
     int row = 0;
     for (std::size_t i = 0; i < contacts_.size(); ++i) {
       if (hand_.fingers[finger_[i]].kind == TipKind::kSphere) {
         if (r.segment<3>(row).norm() > kReachTolerance) return false;
         row += 3;
       } else {
-        if (std::abs(r[row]) > kReachTolerance || r.segment<2>(row + 1).norm() > kAngleWeight * std::sin(kPadMaxTilt) ||
+        if (std::abs(r[row]) > kReachTolerance || r.segment<2>(row + 1).norm() > kAngleWeight * std::sin(pad_angle) ||
             r.segment<2>(row + 3).norm() > kReachTolerance)
           return false;
         row += 5;
@@ -206,22 +205,12 @@ class Reach {
     }
     return true;
   }
-
-  bool Converged(const ResidualVector& r) const {
-    int row = 0;
-    for (std::size_t i = 0; i < contacts_.size(); ++i) {
-      if (hand_.fingers[finger_[i]].kind == TipKind::kSphere) {
-        if (r.segment<3>(row).norm() > kReachTolerance) return false;
-        row += 3;
-      } else {
-        if (std::abs(r[row]) > kReachTolerance || r.segment<2>(row + 1).norm() > kAngleWeight * kPadAngleTolerance ||
-            r.segment<2>(row + 3).norm() > kReachTolerance)
-          return false;
-        row += 5;
-      }
-    }
-    return true;
-  }
+  /// What the solve iterates toward.
+  bool Converged(const ResidualVector& r) const { return WithinTolerance(r, kPadAngleTolerance); }
+  /// What it accepts when it stops short of that: a pad whose normal cannot be made exactly
+  /// opposite the contact's (two pads on normals that are not quite parallel), up to
+  /// kPadMaxTilt.
+  bool Acceptable(const ResidualVector& r) const { return WithinTolerance(r, kPadMaxTilt); }
 
   const ArticulatedHand& hand_;
   const std::vector<stability::Contact>& contacts_;

@@ -268,32 +268,29 @@ TEST(UrdfHandTest, BadHandFilesNameTheField) {
             std::string::npos);
 }
 
+/// The test's own FCL model of a mesh whose vertices are moved by X.
+std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> FclMesh(const geometry::TriangleMesh& mesh, const Eigen::Isometry3d& X) {
+  std::vector<fcl::Vector3d> v;
+  std::vector<fcl::Triangle> t;
+  for (Eigen::Index i = 0; i < mesh.num_vertices(); ++i) v.push_back(X * Eigen::Vector3d(mesh.V.row(i)));
+  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) t.emplace_back(mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
+  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  bvh->beginModel();
+  bvh->addSubModel(v, t);
+  bvh->endModel();
+  return bvh;
+}
+
 /// Every reported grasp of a hand plan, re-checked independently.
 void CheckGrasps(const std::string& name, const HandModel& hand, const GraspPlanResult& result,
                  const geometry::TriangleMesh& mesh) {
   const ArticulatedHand& a = *hand.articulated;
   const UrdfWalk walk(a.urdf_path);
   // FCL model of the object, for the posed link meshes.
-  std::vector<fcl::Vector3d> vertices;
-  std::vector<fcl::Triangle> triangles;
-  for (Eigen::Index v = 0; v < mesh.num_vertices(); ++v) vertices.push_back(mesh.V.row(v).transpose());
-  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) triangles.emplace_back(mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
-  auto object_bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-  object_bvh->beginModel();
-  object_bvh->addSubModel(vertices, triangles);
-  object_bvh->endModel();
-  const fcl::CollisionObjectd object(object_bvh, fcl::Transform3d::Identity());
+  const fcl::CollisionObjectd object(FclMesh(mesh, Eigen::Isometry3d::Identity()), fcl::Transform3d::Identity());
   // Points where a posed link touches the object.
   auto touches = [&](const geometry::TriangleMesh& body, const Eigen::Isometry3d& X_OS) {
-    std::vector<fcl::Vector3d> v;
-    std::vector<fcl::Triangle> t;
-    for (Eigen::Index i = 0; i < body.num_vertices(); ++i) v.push_back(X_OS * Eigen::Vector3d(body.V.row(i)));
-    for (Eigen::Index f = 0; f < body.num_faces(); ++f) t.emplace_back(body.F(f, 0), body.F(f, 1), body.F(f, 2));
-    auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-    bvh->beginModel();
-    bvh->addSubModel(v, t);
-    bvh->endModel();
-    const fcl::CollisionObjectd link(bvh, fcl::Transform3d::Identity());
+    const fcl::CollisionObjectd link(FclMesh(body, X_OS), fcl::Transform3d::Identity());
     fcl::CollisionRequestd request(64, true);
     fcl::CollisionResultd out;
     fcl::collide(&link, &object, request, out);
@@ -420,15 +417,17 @@ GraspPlanRequest SmallRequest(int threads) {
   return request;
 }
 
-TEST(UrdfHandTest, EveryReportedGraspChecksOutIndependently) {
+class EveryHand : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(EveryHand, EveryReportedGraspChecksOutIndependently) {
   const geometry::TriangleMesh mesh = geometry::LoadMesh(GRASP_SHARED_MESHES "/ycb_006_mustard_bottle.obj").mesh;
-  for (const char* name : kHands) {
-    const HandModel hand = LoadHand(name);
-    const GraspPlanResult result = PlanGrasps(mesh, hand, SmallRequest(2));
-    EXPECT_NE(result.status, GraspPlanStatus::kNoGrasp) << name << ": " << result.message;
-    CheckGrasps(name, hand, result, mesh);
-  }
+  const HandModel hand = LoadHand(GetParam());
+  const GraspPlanResult result = PlanGrasps(mesh, hand, SmallRequest(2));
+  EXPECT_NE(result.status, GraspPlanStatus::kNoGrasp) << GetParam() << ": " << result.message;
+  CheckGrasps(GetParam(), hand, result, mesh);
 }
+
+INSTANTIATE_TEST_SUITE_P(BundledHands, EveryHand, ::testing::ValuesIn(kHands));
 
 TEST(UrdfHandTest, OnATableNoLinkReachesBelowIt) {
   const geometry::TriangleMesh mesh = geometry::LoadMesh(GRASP_SHARED_MESHES "/ycb_006_mustard_bottle.obj").mesh;
