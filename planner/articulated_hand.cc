@@ -158,7 +158,9 @@ LinkBody MakeBody(const urdf::Collision& c, const std::string& urdf_dir, const s
       }
     }
   } catch (const std::invalid_argument& e) {
-    Fail(urdf_path, where + ": " + e.what());
+    const std::string what = e.what();
+    if (what.rfind(urdf_path + ": ", 0) == 0) throw;  // already names the URDF and the link
+    Fail(urdf_path, where + ": " + what);
   }
   return body;
 }
