@@ -445,9 +445,12 @@ TEST(UrdfHandTest, OutputIsTheSameForOneAndTwoThreads) {
     auto plan = [&](int threads) {
       nlohmann::json j = io::PlanToJson(PlanGrasps(mesh, hand, SmallRequest(threads)), {"m", 1.0, 0}, hand, {});
       j["stats"].erase("seconds");
-      return j.dump();
+      return j;
     };
-    EXPECT_EQ(plan(1), plan(2)) << name;
+    const nlohmann::json one = plan(1);
+    // Posed grasps to compare, not two empty plans.
+    ASSERT_GT(one["grasps"].size() + one["frictional_grasps"].size(), 0u) << name;
+    EXPECT_EQ(one.dump(), plan(2).dump()) << name;
   }
 }
 
