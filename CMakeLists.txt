@@ -15,6 +15,7 @@ option(GRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRASP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(GRASP_WERROR "Treat compiler warnings as errors" OFF)
 option(GRASP_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; scripts/fuzz.sh)" OFF)
+option(GRASP_PYTHON "Build the Python package grasp_planner (python/, docs/python.md)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(GRASP_WERROR)
@@ -31,6 +32,18 @@ find_package(ccd REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 find_package(assimp 5.2 REQUIRED)
 find_package(urdfdom REQUIRED)  # URDF hands (planner/articulated_hand.cc)
+if(GRASP_PYTHON)
+  # Debian's interpreter, the one python3-numpy and python3-pybind11 are installed for (a
+  # pyenv or venv python3 earlier on PATH has neither), unless one is given.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.10 REQUIRED CONFIG)
+  # The module links the static libraries into a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 add_subdirectory(stability)
 add_subdirectory(geometry)
@@ -41,6 +54,10 @@ if(GRASP_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(GRASP_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(GRASP_FUZZ)

@@ -235,6 +235,11 @@ GraspInput ParseGraspJson(const std::string& text, const std::string& source) {
   return g;
 }
 
+std::string NoReferencePointWarning(const std::string& source) {
+  return source + " has no reference_point: the stiffness is taken about the origin [0, 0, 0], and its eigenvalues "
+                  "(the ranking value) depend on that point; give the object's centroid (a plan's reference_point)";
+}
+
 json ContactsToJson(const std::vector<Contact>& contacts) {
   json a = json::array();
   for (const Contact& c : contacts) {

@@ -27,6 +27,10 @@ struct GraspInput {
 /// @throws std::invalid_argument with a one-line message naming the file and field.
 GraspInput ParseGraspJson(const std::string& text, const std::string& source);
 
+/// The warning for a grasp file without `reference_point` (`source` its name): the
+/// eigenvalues depend on the point, and the origin was used.
+std::string NoReferencePointWarning(const std::string& source);
+
 /// The contacts of a grasp in the input schema, so that it can be fed back.
 nlohmann::json ContactsToJson(const std::vector<stability::Contact>& contacts);
 

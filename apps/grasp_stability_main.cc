@@ -37,10 +37,7 @@ int main(int argc, char** argv) {
     // The eigenvalues depend on the point the stiffness is taken about: an answer must not
     // change silently because the point was left out.
     if (!grasp.reference_point_given)
-      analysis.warnings.insert(analysis.warnings.begin(),
-                               path + " has no reference_point: the stiffness is taken about the origin [0, 0, 0], "
-                                      "and its eigenvalues (the ranking value) depend on that point; give the "
-                                      "object's centroid (a plan's reference_point)");
+      analysis.warnings.insert(analysis.warnings.begin(), grasp::io::NoReferencePointWarning(path));
     if (as_json) {
       std::cout << grasp::io::AnalysisToJson(analysis).dump(2) << "\n";
     } else {

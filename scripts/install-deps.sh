@@ -15,6 +15,9 @@ packages=(
   libgtest-dev libgmock-dev  # GoogleTest (tests)
   libbenchmark-dev       # Google Benchmark (bench)
   jq                     # JSON checks in the command-line tests (tests/apps/*.sh)
+  python3-dev pybind11-dev python3-numpy  # the Python package grasp_planner (python/)
+  python3-pytest         # its tests (python/tests)
+  python3-open3d         # its Open3D example and test (python/examples/plan_open3d.py)
 )
 # OpenMP comes with g++ (libgomp), part of build-essential.
 if [ "${1:-}" = "--fuzz" ]; then

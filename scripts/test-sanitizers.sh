@@ -10,7 +10,7 @@ scripts/install-deps.sh
 BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo scripts/build.sh \
   -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-  -DGRASP_BUILD_BENCHMARKS=OFF -DGRASP_WERROR=ON
+  -DGRASP_BUILD_BENCHMARKS=OFF -DGRASP_PYTHON=OFF -DGRASP_WERROR=ON
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS="suppressions=$(pwd)/tests/lsan.supp" \
   ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E install_consumer
