@@ -5,6 +5,9 @@
 # plan JSON per (mesh, hand) to OUT_DIR (default build/hand-bench) and prints the summary of
 # bench/hand_bench_summary.py.
 # Usage: bench/hand_bench.sh [OUT_DIR]   (from the project root, after scripts/build.sh)
+# Environment: HANDS="allegro_right ..." runs only those hands; FRICTION=MU gives both
+# plans of each mesh that friction coefficient (grasp-plan --friction) in place of the hand
+# file's.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-build/hand-bench}
@@ -12,12 +15,13 @@ mkdir -p "$out"
 plan=build/apps/grasp-plan
 for mesh in ../shared/meshes/ycb_*.obj; do
   name=$(basename "$mesh" .obj)
-  for hand in allegro_right barrett_bh282 robotiq_3f franka_hand; do
+  for hand in ${HANDS:-allegro_right barrett_bh282 robotiq_3f franka_hand}; do
     fingers=$(jq '.fingers | length' "hands/$hand/hand.json")
     radius=$(jq '.fingers[0].sphere.radius // ((.fingers[0].pad.extent | min) / 4)' "hands/$hand/hand.json")
-    friction=$(jq '.friction // empty' "hands/$hand/hand.json")
+    friction=${FRICTION:-$(jq '.friction // empty' "hands/$hand/hand.json")}
     # exit 3 (no stable grasp) is an outcome here, not a failure
-    $plan "$mesh" --hand "hands/$hand/hand.json" --top 20 --threads 2 -o "$out/${name}__$hand.json" >/dev/null || true
+    $plan "$mesh" --hand "hands/$hand/hand.json" ${FRICTION:+--friction "$FRICTION"} --top 20 --threads 2 \
+      -o "$out/${name}__$hand.json" >/dev/null || true
     $plan "$mesh" --fingers "$fingers" --tip-radius "$radius" ${friction:+--friction "$friction"} --top 20 --threads 2 \
       -o "$out/${name}__$hand.tips.json" >/dev/null || true
   done

@@ -25,7 +25,7 @@ hands = ["allegro_right", "barrett_bh282", "robotiq_3f", "franka_hand"]
 for hand in hands:
     plans = sorted(glob.glob(os.path.join(out, "*__%s.json" % hand)))
     good, good_with_friction, ratios, statuses, rejected, times, counts = 0, 0, [], {}, {}, [], []
-    baseline_good = 0
+    baseline_good = baseline_good_either = 0
     for path in plans:
         p = json.load(open(path))
         tips = json.load(open(path.replace(".json", ".tips.json")))
@@ -39,7 +39,9 @@ for hand in hands:
             for k, v in p["stats"][stats_key].items():
                 if k in HAND_REASONS:
                     rejected[k] = rejected.get(k, 0) + v
-        baseline_good += StableCount(tips, want, hand == "franka_hand")[0] >= 10
+        tips_stable, tips_either = StableCount(tips, want, hand == "franka_hand")
+        baseline_good += tips_stable >= 10
+        baseline_good_either += tips_either >= 10
         t, t0 = p["stats"]["seconds"]["total"], tips["stats"]["seconds"]["total"]
         times.append(t)
         ratios.append(t / t0)
@@ -48,7 +50,8 @@ for hand in hands:
     print("%s: %d meshes; %d with >= 10 distinct stable grasps (%d counting those stable with friction only); "
           "statuses %s" % (hand, len(plans), good, good_with_friction, statuses))
     print("  stable grasps per mesh (sorted): %s" % sorted(counts))
-    print("  the fingertip-only plans of the same meshes: %d with >= 10 stable" % baseline_good)
+    print("  the fingertip-only plans of the same meshes: %d with >= 10 stable (%d counting those stable with "
+          "friction only)" % (baseline_good, baseline_good_either))
     print("  hand rejections: %s" % dict(sorted(rejected.items())))
     print("  plan time / fingertip-only plan: median %.2fx (range %.2f-%.2fx); hand plan median %.2f s" %
           (statistics.median(ratios), min(ratios), max(ratios), statistics.median(times)))
