@@ -155,8 +155,11 @@ double Finite(double value, const char* name) {
 }
 
 Eigen::Vector3d ToVector3(const py::handle& value, const char* name) {
-  const py::array_t<double, py::array::c_style | py::array::forcecast> a = py::array_t<double>::ensure(value);
-  if (!a || a.ndim() != 1 || a.shape(0) != 3) throw py::value_error(std::string(name) + ": expected 3 numbers");
+  using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  const Array a = Array::ensure(value);  // null (the error cleared) for what is not numbers
+  if (!a) throw py::type_error(std::string(name) + ": expected 3 numbers, got " +
+                               py::str(py::type::of(value)).cast<std::string>());
+  if (a.ndim() != 1 || a.shape(0) != 3) throw py::value_error(std::string(name) + ": expected 3 numbers");
   Eigen::Vector3d v(a.at(0), a.at(1), a.at(2));
   for (int k = 0; k < 3; ++k) Finite(v[k], name);
   return v;

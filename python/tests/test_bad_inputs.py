@@ -57,6 +57,7 @@ def test_bad_hands():
     raises(ValueError, "hand.grip_force", gp.Hand, grip_force=0.0)
     raises(ValueError, "hand.stiffness: expected 3 numbers", gp.Hand, stiffness=[1000, 1000])
     raises(ValueError, "hand.stiffness = nan: must be finite", gp.Hand, stiffness=[1000, float("nan"), 1])
+    raises(TypeError, "hand.stiffness: expected 3 numbers, got <class 'str'>", gp.Hand, stiffness="abc")
     raises(TypeError, "", gp.Hand, fingers="three")
     raises(TypeError, "", gp.Hand, 3)  # keyword arguments only
     raises(ValueError, "table.normal: must not be zero", gp.Table, 0.0, [0, 0, 0])
