@@ -361,12 +361,27 @@ Raises ValueError naming the field ("hand.fingers = 7: must be 2 to 5").)doc")
            py::arg("min_spacing") = py::none(), py::arg("friction") = py::none(), py::arg("table") = py::none())
       .def_static(
           "from_file",
-          [](const std::string& path) {
-            return grasp::io::ParseHandJson(grasp::io::ReadTextFile(path), path);
+          [](const std::string& path, std::optional<double> friction, const py::object& stiffness,
+             std::optional<double> grip_force, std::optional<grasp::planner::TablePlane> table) {
+            // The fields grasp-plan's flags may change on a hand file, a URDF hand's too.
+            HandModel hand = grasp::io::ParseHandJson(grasp::io::ReadTextFile(path), path, {}, /*validate=*/false);
+            if (friction) hand.friction = *friction;
+            if (!stiffness.is_none()) hand.stiffness = ToVector3(stiffness, "hand.stiffness");
+            if (grip_force) hand.grip_force = *grip_force;
+            if (table) hand.table = *table;
+            try {
+              grasp::planner::ValidateHand(hand);
+            } catch (const std::invalid_argument& e) {
+              throw std::invalid_argument(path + ": " + e.what());
+            }
+            return hand;
           },
-          py::arg("path"),
-          "Reads a hand file (docs/grasp-plan.md; with a `urdf` field a real hand, docs/hands.md). "
-          "Raises ValueError naming the file and field.")
+          py::arg("path"), py::kw_only(), py::arg("friction") = py::none(), py::arg("stiffness") = py::none(),
+          py::arg("grip_force") = py::none(), py::arg("table") = py::none(),
+          "Reads a hand file (docs/grasp-plan.md; with a `urdf` field a real hand, docs/hands.md), with "
+          "friction (μ), stiffness [k_n, k_1, k_2] (N/m), grip_force (N) and table in place of the file's when "
+          "given (grasp-plan's --friction, --stiffness, --force, --table). Raises ValueError naming the file and "
+          "field.")
       .def(
           "with_table",
           [](const HandModel& self, std::optional<grasp::planner::TablePlane> table) {

@@ -74,6 +74,7 @@ def test_bad_hand_files(tmp_path):
     raises(ValueError, "not valid JSON", gp.Hand.from_file, hand_file('{"tip_radius": 1e999}'))
     raises(ValueError, "hand.fingers = 7", gp.Hand.from_file, hand_file('{"fingers": 7}'))
     raises(ValueError, "no-hand.json", gp.Hand.from_file, str(tmp_path / "no-hand.json"))
+    raises(ValueError, "hand.json: hand.friction = -1", gp.Hand.from_file, hand_file("{}"), friction=-1.0)
     urdf_hand = json.loads((SOURCE_DIR / "hands" / "franka_hand" / "hand.json").read_text())
     urdf_hand["urdf"] = str(SOURCE_DIR / "hands" / "franka_hand" / "franka_hand.urdf")
     urdf_hand["palm_link"] = "no_such_link"

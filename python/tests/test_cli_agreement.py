@@ -30,8 +30,9 @@ def test_urdf_hand_plan_equals_cli_plan(tmp_path):
     hand_file = SOURCE_DIR / "hands" / "franka_hand" / "hand.json"
     mesh = SHARED_MESHES / "ycb_009_gelatin_box.obj"
     out = tmp_path / "cli.json"
-    run_tool("grasp-plan", mesh, "--hand", hand_file, "--top", "3", "-o", out)
-    plan = gp.plan(gp.load_mesh(str(mesh)), gp.Hand.from_file(str(hand_file)), top=3)
+    run_tool("grasp-plan", mesh, "--hand", hand_file, "--friction", "0.3", "--top", "3", "-o", out)
+    plan = gp.plan(gp.load_mesh(str(mesh)), gp.Hand.from_file(str(hand_file), friction=0.3), top=3)
+    assert plan.hand["friction"] == 0.3
     assert without_timings(plan.data) == without_timings(json.loads(out.read_text()))
     assert plan.grasps, plan.message
     g = plan.grasps[0]
