@@ -44,6 +44,11 @@ def plan(target, hand=None, **request):
     return Plan(_core.plan_document(target, hand if hand is not None else Hand(), **request))
 
 
+# The request's defaults as the library has them (GraspPlanRequest{}), for help(plan).
+plan.__doc__ += "\n    The call it makes, with the library's defaults:\n        " + \
+    _core.plan_document.__doc__.splitlines()[0] + "\n"
+
+
 def plan_from_json(text, source="plan JSON"):
     """A Plan from grasp-plan's JSON text (what Plan.to_json() and grasp-plan -o write).
     Raises ValueError for text that is not JSON or not a plan."""

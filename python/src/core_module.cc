@@ -319,6 +319,22 @@ units: "m", "cm", "mm" or "in", the file's length unit; scale: metres per file u
 a malformed file that crashes assimp raises ValueError instead of ending Python; False
 imports in this process (faster for trusted files). Raises ValueError naming the file.)doc");
 
+  // Table first, so that the Hand's signatures name it.
+  py::class_<grasp::planner::TablePlane>(m, "Table", R"doc(
+A table the hand must stay above: the solid half-space normal · x ≤ offset (object frame).
+
+Table(offset, normal=(0, 0, 1))
+    offset: m, along the unit up direction `normal` (normalised here), as grasp-plan's
+    --table OFFSET --table-normal X Y Z.)doc")
+      .def(py::init(&MakeTable), py::arg("offset"), py::arg("normal") = std::vector<double>{0, 0, 1})
+      .def_property_readonly("normal", [](const grasp::planner::TablePlane& t) {
+        return std::vector<double>(t.nhat.data(), t.nhat.data() + 3);
+      })
+      .def_readonly("offset", &grasp::planner::TablePlane::offset)
+      .def("__repr__", [](const grasp::planner::TablePlane& t) {
+        return "<grasp_planner.Table offset " + std::to_string(t.offset) + " m>";
+      });
+
   py::class_<HandModel>(m, "Hand", R"doc(
 A hand: the ideal-fingertips model built from keyword arguments, or a hand file
 (Hand.from_file) that may name a URDF hand (docs/hands.md). Immutable; lengths in m,
@@ -409,21 +425,6 @@ Raises ValueError naming the field ("hand.fingers = 7: must be 2 to 5").)doc")
       .def("__repr__", [](const HandModel& h) {
         return std::string("<grasp_planner.Hand ") + (h.articulated ? "URDF, " : "ideal fingertips, ") +
                std::to_string(h.fingers) + " fingers, tip radius " + std::to_string(h.tip_radius) + " m>";
-      });
-
-  py::class_<grasp::planner::TablePlane>(m, "Table", R"doc(
-A table the hand must stay above: the solid half-space normal · x ≤ offset (object frame).
-
-Table(offset, normal=(0, 0, 1))
-    offset: m, along the unit up direction `normal` (normalised here), as grasp-plan's
-    --table OFFSET --table-normal X Y Z.)doc")
-      .def(py::init(&MakeTable), py::arg("offset"), py::arg("normal") = std::vector<double>{0, 0, 1})
-      .def_property_readonly("normal", [](const grasp::planner::TablePlane& t) {
-        return std::vector<double>(t.nhat.data(), t.nhat.data() + 3);
-      })
-      .def_readonly("offset", &grasp::planner::TablePlane::offset)
-      .def("__repr__", [](const grasp::planner::TablePlane& t) {
-        return "<grasp_planner.Table offset " + std::to_string(t.offset) + " m>";
       });
 
   py::class_<Object>(m, "Object", R"doc(
