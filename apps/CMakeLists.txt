@@ -1,7 +1,25 @@
 # Command-line tools: flags, file I/O and exit codes only; the algorithms live in the modules.
 # grasp::io, installed with the modules: the file formats a C++ pipeline shares with the
 # tools (grasp files, hand files, the plan JSON, the mesh report, atomic writes).
-add_library(grasp_io grasp_json.cc mesh_report_io.cc plan_json.cc file_io.cc)
+# The HTML report's page, viewer and three.js (apps/report/), embedded as string literals.
+set(GRASP_REPORT_FILES report/report.html report/three.min.js report/OrbitControls.js report/viewer.js)
+foreach(file ${GRASP_REPORT_FILES})
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${file} content)
+  string(FIND "${content}" ")grasp_asset\"" clash)
+  if(NOT clash EQUAL -1)
+    message(FATAL_ERROR "apps/${file} contains the raw-string delimiter of report_assets.cc")
+  endif()
+  get_filename_component(stem ${file} NAME_WE)
+  string(TOUPPER "${stem}" stem)
+  set(GRASP_REPORT_${stem} "${content}")
+endforeach()
+set(GRASP_REPORT_PAGE "${GRASP_REPORT_REPORT}")
+set(GRASP_REPORT_ORBIT "${GRASP_REPORT_ORBITCONTROLS}")
+configure_file(report/report_assets.cc.in ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${GRASP_REPORT_FILES})
+
+add_library(grasp_io grasp_json.cc mesh_report_io.cc plan_json.cc file_io.cc report_html.cc plan_scene.cc
+                     ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc)
 add_library(grasp::io ALIAS grasp_io)
 target_include_directories(grasp_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                            $<INSTALL_INTERFACE:include/grasp_planner> $<INSTALL_INTERFACE:include>)
@@ -22,6 +40,9 @@ target_link_libraries(grasp-inspect PRIVATE grasp::tools grasp_assimp_assert)
 
 add_executable(grasp-plan grasp_plan_main.cc)
 target_link_libraries(grasp-plan PRIVATE grasp::tools grasp_assimp_assert)
+
+add_executable(grasp-report grasp_report_main.cc)
+target_link_libraries(grasp-report PRIVATE grasp::tools grasp_assimp_assert)
 
 add_executable(grasp-bench grasp_bench_main.cc)
 target_link_libraries(grasp-bench PRIVATE grasp::tools grasp_assimp_assert)

@@ -19,8 +19,9 @@
 #include "apps/isolated_import.h"
 #include "apps/plan_json.h"
 #include "apps/plan_options.h"
+#include "apps/plan_scene.h"
+#include "apps/report_html.h"
 #include "geometry/mesh_loader.h"
-#include "geometry/scene_export.h"
 
 namespace {
 
@@ -124,8 +125,12 @@ int main(int argc, char** argv) {
   app.add_option("--format", format, "format of --output (or of stdout without it): json or csv")
       ->check(CLI::IsMember({"json", "csv"}));
   app.add_option("--export-scene", scene_path,
-                 "write the mesh with every reported grasp's fingertips and links (nodes grasp1, grasp2, ...) "
-                 "as .glb (any glTF viewer), .ply, .stl or .obj");
+                 "write the mesh, the table, and every reported grasp of both lists (nodes grasp1, ..., frictional1, "
+                 "...: fingertips and links or the posed hand, contact normals and forces) as .glb (any glTF viewer), "
+                 ".ply, .stl or .obj; in the input's units with --units or --scale, else metres (the root node says)");
+  std::string report_path;
+  app.add_option("--report", report_path,
+                 "write the self-contained HTML report of the plan (open it in a browser; docs/report.md)");
   std::string object_pose_path;
   app.add_option("--object-pose", object_pose_path,
                  "the object's pose in the world, a JSON file {\"rotation\": 3x3 row-major, \"translation\": [x, y, z]} "
@@ -141,6 +146,7 @@ int main(int argc, char** argv) {
   return grasp::io::RunTool("grasp-plan", [&]() -> int {
     if (!output_path.empty()) grasp::io::CheckOutputPath(output_path);
     if (!scene_path.empty()) grasp::io::CheckOutputPath(scene_path);
+    if (!report_path.empty()) grasp::io::CheckOutputPath(report_path);
     const HandModel hand = grasp::io::MakeHand(plan);
     std::optional<Eigen::Isometry3d> X_WO;
     if (!object_pose_path.empty())
@@ -166,29 +172,17 @@ int main(int argc, char** argv) {
 
     const grasp::io::PlannedMeshInfo info{mesh_path, load.scale_to_m, static_cast<long>(loaded.mesh.num_faces())};
     nlohmann::json plan_json;
-    if (format != "csv") {
+    if (format != "csv" || !report_path.empty()) {
       plan_json = grasp::io::PlanToJson(result, info, hand, request);
       if (X_WO) grasp::io::AddWorldPoses(*X_WO, &plan_json);
     }
     const std::string document = format == "csv" ? grasp::io::PlanToCsv(result) : plan_json.dump(2) + "\n";
-    if (!scene_path.empty() && !run->abandoned) {
-      std::vector<grasp::geometry::SceneFinger> fingers;
-      std::vector<grasp::geometry::SceneBody> bodies;
-      for (std::size_t g = 0; g < result.grasps.size(); ++g) {
-        const grasp::planner::PlannedGrasp& grasp = result.grasps[g];
-        if (grasp.hand_posture && hand.articulated) {  // the posed hand, link by link
-          for (grasp::planner::PosedLinkMesh& m : grasp::planner::PosedHandMeshes(*hand.articulated, *grasp.hand_posture))
-            bodies.push_back({std::move(m.mesh), m.link, static_cast<int>(g + 1)});
-          continue;
-        }
-        for (std::size_t i = 0; i < grasp.contacts.size(); ++i)
-          // The link runs from the tip centre out of the object: against the approach.
-          fingers.push_back({grasp.fingertip_centers[i], -grasp.approach[i], hand.tip_radius, hand.finger_link_radius(),
-                             hand.link_length, static_cast<int>(g + 1)});
-      }
-      grasp::io::WriteFileAtomically(scene_path,
-                                     grasp::geometry::ExportGraspScene(loaded.mesh, fingers, scene_format, bodies));
-    }
+    if (!scene_path.empty() && !run->abandoned)
+      grasp::io::WriteFileAtomically(scene_path, grasp::io::PlanSceneFile(result, hand, loaded.mesh, scene_format,
+                                                                          load.scale_to_m));
+    if (!report_path.empty() && !run->abandoned)
+      grasp::io::WriteFileAtomically(report_path,
+                                     grasp::io::PlanReportHtml(plan_json, loaded.mesh, hand.articulated.get()));
     if (!output_path.empty()) {
       grasp::io::WriteFileAtomically(output_path, document);
       std::cout << grasp::io::FormatPlanTable(result, plan.top);

@@ -51,6 +51,7 @@ add_test(NAME grasp_inspect_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_inspect_cli_test.sh
                  $<TARGET_FILE:grasp-inspect> ${PROJECT_SOURCE_DIR}/../shared/meshes)
 grasp_add_geometry_test(curvature_test geometry/curvature_test.cc)
+grasp_add_geometry_test(scene_export_test geometry/scene_export_test.cc)
 grasp_add_geometry_test(surface_query_test geometry/surface_query_test.cc)
 grasp_add_geometry_test(surface_sampling_test geometry/surface_sampling_test.cc)
 grasp_add_geometry_test(clearance_test geometry/clearance_test.cc)
@@ -82,6 +83,10 @@ add_test(NAME grasp_bench_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_bench_cli_test.sh
                  $<TARGET_FILE:grasp-bench> $<TARGET_FILE:grasp-plan> ${PROJECT_SOURCE_DIR}
                  ${PROJECT_SOURCE_DIR}/../shared/meshes)
+add_test(NAME report_browser
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/report_browser_test.sh
+                 $<TARGET_FILE:grasp-plan> $<TARGET_FILE:grasp-report> ${PROJECT_SOURCE_DIR})
+set_tests_properties(report_browser PROPERTIES TIMEOUT 900)
 add_test(NAME install_consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 

@@ -23,6 +23,7 @@
 #include "apps/isolated_import.h"
 #include "apps/mesh_report_io.h"
 #include "apps/plan_json.h"
+#include "apps/report_html.h"
 #include "geometry/mesh_loader.h"
 #include "planner/grasp_planner.h"
 #include "planner/object_model.h"
@@ -221,17 +222,6 @@ Document Plan(const py::object& target, const HandModel& hand_in, const grasp::p
   const grasp::io::PlannedMeshInfo info{mesh->file, mesh->units_scale,
                                         static_cast<long>(mesh->loaded.mesh.num_faces())};
   return Document{grasp::io::PlanToJson(result, info, hand, request)};
-}
-
-/// The documented keys a plan JSON has; a document without them is not a plan.
-void CheckPlanDocument(const nlohmann::json& j, const std::string& source) {
-  if (!j.is_object()) throw std::invalid_argument(source + ": a plan is a JSON object");
-  for (const char* key : {"status", "message", "grasps", "frictional_grasps", "recommended", "reference_point",
-                          "characteristic_length", "stats", "hand", "request", "mesh"})
-    if (!j.contains(key)) throw std::invalid_argument(source + ": not a plan: missing field '" + key + "'");
-  for (const char* key : {"grasps", "frictional_grasps", "recommended"})
-    if (!j[key].is_array()) throw std::invalid_argument(source + ": field '" + key + "' must be an array");
-  if (!j["status"].is_string()) throw std::invalid_argument(source + ": field 'status' must be a string");
 }
 
 }  // namespace
@@ -510,13 +500,7 @@ Object(mesh, tip_radius=0.01)
   m.def(
       "plan_from_json",
       [](const std::string& text, const std::string& source) {
-        nlohmann::json j;
-        try {
-          j = nlohmann::json::parse(text);
-        } catch (const nlohmann::json::parse_error& e) {
-          throw std::invalid_argument(source + ": not valid JSON: " + e.what());
-        }
-        CheckPlanDocument(j, source);
+        nlohmann::json j = grasp::io::ParsePlanJson(text, source);
         return Document{std::move(j)};
       },
       py::arg("text"), py::arg("source") = "plan JSON", "A plan JSON (grasp-plan's) as a Document.");

@@ -93,6 +93,24 @@ if [ "$(run "$mesh" --top 2 --candidates 2000 --export-scene "$tmp/scene.glb")" 
 else
   fail "export scene: $(cat "$tmp/err")"
 fi
+# With friction and a table, and a file in millimetres: both lists, the table, each grasp's
+# normals and forces as their own nodes, and the scene in the file's unit (the root says so).
+awk '/^v / { printf "v %.6f %.6f %.6f\n", $2 * 1000, $3 * 1000, $4 * 1000; next } { print }' "$mesh" >"$tmp/mm.obj"
+if [ "$(run "$tmp/mm.obj" --units mm --friction 0.5 --table -0.0032 --top 2 --candidates 2000 \
+        --export-scene "$tmp/scene-mm.glb")" -eq 0 ]; then
+  json_len=$(od -An -tu4 -j12 -N4 "$tmp/scene-mm.glb" | tr -d ' ')
+  dd if="$tmp/scene-mm.glb" bs=1 skip=20 count="$json_len" status=none >"$tmp/scene-mm.json"
+  if jq -e '[.nodes[].name] as $n | ($n | index("scene (units of 0.001000 m)")) != null
+            and ([ "table", "table_plane", "grasp1_normals", "grasp1_forces", "grasp2_fingers", "frictional1",
+                   "frictional1_forces" ] - $n) == []
+            and .accessors[0].max[2] > 150 and .accessors[0].max[2] < 200' "$tmp/scene-mm.json" >/dev/null; then
+    ok
+  else
+    fail "export scene in mm with friction and a table: $(jq -c '[.nodes[].name]' "$tmp/scene-mm.json" | head -c 400)"
+  fi
+else
+  fail "export scene in mm: $(cat "$tmp/err")"
+fi
 if [ "$(run "$mesh" --export-scene "$tmp/scene.gltf")" -eq 2 ] && grep -q "writes .glb" "$tmp/err" && [ ! -e "$tmp/scene.gltf" ]; then
   ok
 else
