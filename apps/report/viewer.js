@@ -14,6 +14,9 @@
   const report = {errors: []};
   window.__report = report;
   window.addEventListener('error', (e) => report.errors.push(String(e.message || e)));
+  // three.js reports shader and WebGL failures on the console: count them as errors too.
+  const consoleError = console.error.bind(console);
+  console.error = (...args) => { report.errors.push(args.map(String).join(' ')); consoleError(...args); };
 
   function decode(b64, Type) {
     const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
@@ -345,6 +348,16 @@
   renderer.setAnimationLoop(frame);
 
   // ---- self-check (#selftest): what the browser test reads ----------------------------
+  // A checksum of the rendered image.
+  function imageHash() {
+    frame();
+    const gl = renderer.getContext();
+    const px = new Uint8Array(4 * gl.drawingBufferWidth * gl.drawingBufferHeight);
+    gl.readPixels(0, 0, gl.drawingBufferWidth, gl.drawingBufferHeight, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    let h = 0;
+    for (let i = 0; i < px.length; ++i) h = (h * 31 + px[i]) >>> 0;
+    return h;
+  }
   function drawnPixels() {
     frame();
     const gl = renderer.getContext();
@@ -366,6 +379,15 @@
         normals: count('normal'), forces: count('force'), links: graspGroup.children.filter((c) => c.name.startsWith('link:')).length});
     }
     report.grasp_checks = checks;
+    // Clicking the second row changes the picture and the values shown.
+    const rowsShown = document.querySelectorAll('#grasps tbody tr');
+    if (rowsShown.length >= 2) {
+      rowsShown[0].click();
+      const image0 = imageHash(), text0 = document.getElementById('details').textContent;
+      rowsShown[1].click();
+      report.second_row_changes_image = imageHash() !== image0;
+      report.second_row_changes_values = document.getElementById('details').textContent !== text0;
+    }
     // The weakest mode moves the object: pixels change between two phases.
     if (pick) showGrasp(pick.list, pick.rank);
     setMode(pick && pick.list === 'frictional_grasps' ? 'frictional' : 'frictionless');

@@ -32,6 +32,7 @@ check_report() {
       and .rows == ($p[0].grasps + $p[0].frictional_grasps | length) and .rows > 0
       and .triangles == $p[0].mesh.triangles and .mode_moves == true and .mode_motion > 0.01 and .mode_motion < 0.3
       and (.table == ($p[0].hand.table != null))
+      and .second_row_changes_image == true and .second_row_changes_values == true
       and ([.grasp_checks[] | .fingertips == .contacts and .normals == .contacts and .forces == .contacts] | all)
       and ([.grasp_checks[] | .links > 0] | all) == ($p[0].hand.urdf != null)' "$tmp/selftest.json" >/dev/null; then
     ok
