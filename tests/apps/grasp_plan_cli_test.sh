@@ -111,6 +111,14 @@ if [ "$(run "$tmp/mm.obj" --units mm --friction 0.5 --table -0.0032 --top 2 --ca
 else
   fail "export scene in mm: $(cat "$tmp/err")"
 fi
+# --report: the HTML page, self-contained (its browser test is tests/apps/report_browser_test.sh).
+if [ "$(run "$mesh" --top 2 --candidates 2000 --friction 0.5 --report "$tmp/plan.html")" -eq 0 ] \
+   && grep -q '<script type="application/json" id="grasp-report-data">{"mesh":{"indices":"' "$tmp/plan.html" \
+   && grep -q "default-src 'none'" "$tmp/plan.html" && [ "$(stat -c %s "$tmp/plan.html")" -lt 2500000 ]; then
+  ok
+else
+  fail "report: $(cat "$tmp/err")"
+fi
 if [ "$(run "$mesh" --export-scene "$tmp/scene.gltf")" -eq 2 ] && grep -q "writes .glb" "$tmp/err" && [ ! -e "$tmp/scene.gltf" ]; then
   ok
 else
