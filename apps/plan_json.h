@@ -55,6 +55,11 @@ struct PlannedMeshInfo {
 nlohmann::json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& mesh,
                           const planner::HandModel& hand, const planner::GraspPlanRequest& request);
 
+/// A plan JSON document (grasp-plan's) from its text.
+/// @throws std::invalid_argument naming `source` when the text is not JSON or lacks a
+///   plan's fields (status, message, grasps, frictional_grasps, recommended, ...).
+nlohmann::json ParsePlanJson(const std::string& text, const std::string& source);
+
 /// One row per grasp, with a header line.
 std::string PlanToCsv(const planner::GraspPlanResult& result);
 

@@ -156,21 +156,4 @@ std::string PlanReportHtml(const json& plan, const geometry::TriangleMesh& mesh,
                  {"@VIEWER@", &viewer}});
 }
 
-json ParsePlanJson(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
-  }
-  if (!j.is_object()) throw std::invalid_argument(source + ": a plan is a JSON object");
-  for (const char* key : {"status", "message", "grasps", "frictional_grasps", "recommended", "reference_point",
-                          "characteristic_length", "stats", "hand", "request", "mesh"})
-    if (!j.contains(key)) throw std::invalid_argument(source + ": not a plan: missing field '" + key + "'");
-  for (const char* key : {"grasps", "frictional_grasps", "recommended"})
-    if (!j[key].is_array()) throw std::invalid_argument(source + ": field '" + key + "' must be an array");
-  if (!j["status"].is_string()) throw std::invalid_argument(source + ": field 'status' must be a string");
-  return j;
-}
-
 }  // namespace grasp::io

@@ -23,9 +23,4 @@ namespace grasp::io {
 std::string PlanReportHtml(const nlohmann::json& plan, const geometry::TriangleMesh& mesh,
                            const planner::ArticulatedHand* hand);
 
-/// A plan JSON document (grasp-plan's) from its text.
-/// @throws std::invalid_argument naming `source` when the text is not JSON or lacks a
-///   plan's fields (status, message, grasps, frictional_grasps, recommended, ...).
-nlohmann::json ParsePlanJson(const std::string& text, const std::string& source);
-
 }  // namespace grasp::io

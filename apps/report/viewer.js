@@ -348,25 +348,25 @@
   renderer.setAnimationLoop(frame);
 
   // ---- self-check (#selftest): what the browser test reads ----------------------------
-  // A checksum of the rendered image.
-  function imageHash() {
+  // The rendered image's pixels (RGBA), drawn now.
+  function canvasPixels() {
     frame();
     const gl = renderer.getContext();
     const px = new Uint8Array(4 * gl.drawingBufferWidth * gl.drawingBufferHeight);
     gl.readPixels(0, 0, gl.drawingBufferWidth, gl.drawingBufferHeight, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    return px;
+  }
+  function imageHash() {
     let h = 0;
-    for (let i = 0; i < px.length; ++i) h = (h * 31 + px[i]) >>> 0;
+    for (const v of canvasPixels()) h = (h * 31 + v) >>> 0;
     return h;
   }
+  // The fraction of pixels away from the background colour (0xf4f5f7).
   function drawnPixels() {
-    frame();
-    const gl = renderer.getContext();
-    const w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
-    const px = new Uint8Array(4 * w * h);
-    gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    const px = canvasPixels();
     let n = 0;
     for (let i = 0; i < px.length; i += 4) if (Math.abs(px[i] - 0xf4) + Math.abs(px[i + 1] - 0xf5) + Math.abs(px[i + 2] - 0xf7) > 24) ++n;
-    return n / (w * h);
+    return n / (px.length / 4);
   }
   if (params.has('selftest')) {
     const checks = [];

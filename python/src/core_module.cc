@@ -23,7 +23,6 @@
 #include "apps/isolated_import.h"
 #include "apps/mesh_report_io.h"
 #include "apps/plan_json.h"
-#include "apps/report_html.h"
 #include "geometry/mesh_loader.h"
 #include "planner/grasp_planner.h"
 #include "planner/object_model.h"

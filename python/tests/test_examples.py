@@ -44,10 +44,9 @@ def test_open3d_mesh_plans_as_the_file_does():
 def test_grasp_in_world():
     out = run_example("grasp_in_world.py")
     assert "palm pose in the world (4x4, m)" in out
-    plan = gp.plan(gp.load_mesh(str(SOURCE_DIR / "meshes" / "ycb_006_mustard_bottle.obj")),
-                   gp.Hand.from_file(str(SOURCE_DIR / "hands" / "franka_hand" / "hand.json")), top=5,
-                   table=gp.Table(gp.load_mesh(str(SOURCE_DIR / "meshes" / "ycb_006_mustard_bottle.obj"))
-                                  .vertices[:, 2].min()))
+    mesh = gp.load_mesh(str(SOURCE_DIR / "meshes" / "ycb_006_mustard_bottle.obj"))
+    plan = gp.plan(mesh, gp.Hand.from_file(str(SOURCE_DIR / "hands" / "franka_hand" / "hand.json")), top=5,
+                   table=gp.Table(mesh.vertices[:, 2].min()))
     best = plan.best
     # The printed world pose is X_WO @ X_OP of the best grasp.
     angle = np.radians(30)
