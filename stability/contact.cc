@@ -1,5 +1,6 @@
 #include "stability/contact.h"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -49,6 +50,25 @@ void CheckCurvatureSum(std::size_t i, const char* field, double kappa, double ka
   }
 }
 
+void CheckStiffnessMatrix(std::size_t i, const Eigen::Matrix3d& K) {
+  if (!K.allFinite()) Fail(Name(i, "stiffness_matrix") + " has a non-finite entry");
+  const double size = K.cwiseAbs().maxCoeff();
+  const double asymmetry = (K - K.transpose()).cwiseAbs().maxCoeff();
+  if (asymmetry > kStiffnessMatrixTolerance * size) {
+    std::ostringstream out;
+    out << Name(i, "stiffness_matrix") << " is not symmetric (max |K - K^T| = " << asymmetry
+        << " N/m, max |K| = " << size << " N/m)";
+    Fail(out.str());
+  }
+  const Eigen::Vector3d lambda = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(K, Eigen::EigenvaluesOnly).eigenvalues();
+  if (!(lambda[0] > kStiffnessMatrixTolerance * lambda[2])) {
+    std::ostringstream out;
+    out << Name(i, "stiffness_matrix") << " is not positive definite (eigenvalues " << Format(lambda)
+        << " N/m)";
+    Fail(out.str());
+  }
+}
+
 }  // namespace
 
 void ValidateContacts(const std::vector<Contact>& contacts) {
@@ -80,6 +100,7 @@ void ValidateContacts(const std::vector<Contact>& contacts) {
         Fail(Name(i, "stiffness") + " = " + Format(c.k_C) + " has a negative entry");
       }
     }
+    if (c.K_C) CheckStiffnessMatrix(i, *c.K_C);
     if (c.f_C.dot(c.nhat_C) > 0.0) {
       std::ostringstream out;
       out << Name(i, "force") << " = " << Format(c.f_C)
@@ -101,9 +122,18 @@ SeedContact ToSeedContact(const Contact& contact, const Eigen::Vector3d& p_ref) 
   s.kappa_b = contact.kappa1;
   s.kappa_a = contact.kappa2;
   s.kappa_f = contact.kappa_f;
-  s.k_x = contact.k_C[0];
-  s.k_y = contact.k_C[1];
-  s.k_z = contact.k_C[2];
+  if (contact.K_C) {
+    Eigen::Matrix3d R_f;
+    R_f << s.r_x, s.r_y, s.r_z;
+    s.K = R_f.transpose() * *contact.K_C * R_f;
+    s.K = 0.5 * (s.K + s.K.transpose()).eval();
+    s.coupled = true;
+  } else {
+    s.K = contact.k_C.asDiagonal();
+  }
+  s.k_x = s.K(0, 0);
+  s.k_y = s.K(1, 1);
+  s.k_z = s.K(2, 2);
   s.f_x = -contact.f_C.dot(s.r_x);
   s.f_y = -contact.f_C.dot(s.r_y);
   s.f_z = -contact.f_C.dot(s.r_z);

@@ -19,7 +19,7 @@ ModelAnalysis AnalyzeModel(const ForceScaledStiffness& H, double L,
   const bool slip_ok = H.SlipConditionHolds(1.0);
   m.hessian_finite = true;
   for (const auto& t : H.sliding) {
-    if (t.a != 0.0 && t.Margin(1.0) == 0.0) m.hessian_finite = false;
+    if (!t.Finite(1.0)) m.hessian_finite = false;
   }
   if (m.hessian_finite) {
     m.hessian = H.At(1.0);
@@ -77,6 +77,14 @@ GraspAnalysis AnalyzeGrasp(const std::vector<Contact>& contacts, const Vector3d&
     normal_sum += NormalForce(c);
     if (TangentialForce(c) > kNormalForceTolerance * c.f_C.norm()) tangential.push_back(int(i));
   }
+  if (options.load) {
+    const ExternalLoad& load = *options.load;
+    if (!load.force.allFinite()) throw std::invalid_argument("external_load.force is not finite");
+    if (!load.point.allFinite()) throw std::invalid_argument("external_load.point is not finite");
+    g.net_force += load.force;
+    g.net_moment += (load.point - p_ref).cross(load.force);
+    force_sum += load.force.norm();
+  }
   g.grip_force = normal_sum / static_cast<double>(contacts.size());
   g.in_equilibrium = g.net_force.norm() <= kEquilibriumTolerance * force_sum &&
                      g.net_moment.norm() <= kEquilibriumTolerance * force_sum * L;
@@ -99,17 +107,22 @@ GraspAnalysis AnalyzeGrasp(const std::vector<Contact>& contacts, const Vector3d&
 
   // Frictionless model, Eqs. 16–21.
   if (tangential.empty()) {
-    const ForceScaledStiffness Hs = MakeFrictionlessStiffness(contacts, p_ref);
+    const ForceScaledStiffness Hs = MakeFrictionlessStiffness(contacts, p_ref, options.load);
     g.slip.resize(contacts.size());
     for (const auto& t : Hs.sliding) {
       SlipCheck& check = g.slip[t.contact];
-      (t.direction == 1 ? check.margin_d1 : check.margin_d2) = t.Margin(1.0);
-      check.holds = check.holds && t.Holds(1.0);
+      check.margin_d1 = t.Margin(1.0, 0);
+      check.margin_d2 = t.Margin(1.0, 1);
+      check.margin_min = t.MinMargin(1.0);
+      check.holds = t.Holds(1.0);
     }
     for (std::size_t i = 0; i < g.slip.size(); ++i) {
       if (!g.slip[i].holds) g.slip_unstable_contacts.push_back(static_cast<int>(i));
     }
     g.frictionless = AnalyzeModel(Hs, L, g.spin_mode, options);
+    if (options.load) {
+      g.load_capacity_frictionless = CalcLoadCapacity(contacts, *options.load, p_ref, std::nullopt, true);
+    }
   } else {
     std::ostringstream out;
     out << "the frictionless model needs normal contact forces; contact";
@@ -120,7 +133,10 @@ GraspAnalysis AnalyzeGrasp(const std::vector<Contact>& contacts, const Vector3d&
   }
 
   // Rolling model, Eq. 23.
-  g.frictional = AnalyzeModel(MakeRollingStiffness(contacts, p_ref), L, g.spin_mode, options);
+  g.frictional = AnalyzeModel(MakeRollingStiffness(contacts, p_ref, options.load), L, g.spin_mode, options);
+  if (options.load) {
+    g.load_capacity_frictional = CalcLoadCapacity(contacts, *options.load, p_ref, options.friction, false);
+  }
 
   if (g.frictionless.defined && g.frictionless.hessian_finite) {
     g.difference = g.frictional.hessian - g.frictionless.hessian;  // Eq. 24

@@ -22,6 +22,14 @@ inline constexpr double kEquilibriumTolerance = 1e-6;
 struct GraspAnalysisOptions {
   /// Characteristic length L (m) for the ranking value; default CalcCharacteristicLength().
   std::optional<double> characteristic_length;
+  /// A constant load on the object (its weight at its centre of mass). The equilibrium then
+  /// includes it, both Hessians gain its term (CalcLoadStiffness()), the grip-force scan scales
+  /// the internal share of the forces only (SplitContactForces()), and the load capacity is
+  /// reported.
+  std::optional<ExternalLoad> load;
+  /// Friction coefficient for the load capacity of the frictional forces (their cones);
+  /// without it only pushing is required.
+  std::optional<double> friction;
   bool analyze_grip_force{true};
   ForceScaleSearch force_search;
 };
@@ -35,10 +43,13 @@ enum class Verdict {
 /// "stable with or without friction", "stable with friction" or "unstable".
 const char* ToString(Verdict verdict);
 
-/// Eq. 21 at one contact: the margins k_y - f_x κ'_b (d1) and k_z - f_x κ'_a (d2), N/m.
+/// Eq. 21 at one contact: the margins k_y - f_x κ'_b (d1) and k_z - f_x κ'_a (d2), N/m. With a
+/// coupled stiffness these are the diagonal of the 2×2 margin k_tt - f_x diag(κ'), and
+/// margin_min its smallest eigenvalue, which decides.
 struct SlipCheck {
   double margin_d1{0};
   double margin_d2{0};
+  double margin_min{0};
   bool holds{true};
 };
 
@@ -65,8 +76,10 @@ struct ModelAnalysis {
 struct GraspAnalysis {
   Eigen::Vector3d p_ref{Eigen::Vector3d::Zero()};  ///< reference point (m, in O).
   double characteristic_length{0};  ///< L (m).
-  Eigen::Vector3d net_force{Eigen::Vector3d::Zero()};   ///< Σ f_C (N).
-  Eigen::Vector3d net_moment{Eigen::Vector3d::Zero()};  ///< Σ (p_OC - p_ref) × f_C (N·m).
+  /// Σ f_C (N), plus the load's force when there is one.
+  Eigen::Vector3d net_force{Eigen::Vector3d::Zero()};
+  /// Σ (p_OC - p_ref) × f_C (N·m), plus (point - p_ref) × F of the load.
+  Eigen::Vector3d net_moment{Eigen::Vector3d::Zero()};
   bool in_equilibrium{false};  ///< within kEquilibriumTolerance.
   double grip_force{0};  ///< mean normal force (N); scale s multiplies it.
   std::optional<Vector6d> spin_mode;  ///< collinear contacts: the zero spin mode.
@@ -80,6 +93,9 @@ struct GraspAnalysis {
   Verdict verdict{Verdict::kUnstable};  ///< from `stable` of both models.
   /// For collinear contacts (spin_mode set): the verdict on the modes other than the spin.
   std::optional<Verdict> verdict_excluding_spin;
+  /// With a load: how much of it the forces of each model carry (CalcLoadCapacity()); the
+  /// frictionless one only when H^s is defined.
+  std::optional<LoadCapacity> load_capacity_frictionless, load_capacity_frictional;
   /// Conditions the caller should pass on to a user (not errors): far from equilibrium,
   /// interpenetrating curvatures, and the like.
   std::vector<std::string> warnings;

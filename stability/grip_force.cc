@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "stability/modal_analysis.h"
 
@@ -133,6 +134,57 @@ ForceScaleAnalysis AnalyzeForceScale(const ForceScaledStiffness& H, double L,
   result.optimal_scale = s_best;
   result.optimal_ranking_value = best_value;
   return result;
+}
+
+LoadCapacity CalcLoadCapacity(const std::vector<Contact>& contacts, const ExternalLoad& load,
+                              const Eigen::Vector3d& p_ref, const std::optional<double>& mu, bool normal_only) {
+  const ForceSplit split = SplitContactForces(contacts, load, p_ref, normal_only);
+  const std::size_t n = contacts.size();
+  double scale = 0.0;  // N, for the tolerance
+  for (std::size_t i = 0; i < n; ++i) scale += (split.load_share[i].norm() + split.internal[i].norm()) / n;
+  const double tolerance = 1e-12 * scale;  // rounding of forces placed on a cone's edge
+  // G(t) = min_i (μ f_n - |f_t|) (or f_n) of f_i(t) = f1_i + t f0_i: concave in t (a minimum of
+  // linear minus convex functions), so {G ≥ 0} is one interval.
+  auto G = [&](double t) {
+    double worst = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d f = split.internal[i] + t * split.load_share[i];
+      const Eigen::Vector3d& nhat = contacts[i].nhat_C;
+      const double pressing = -f.dot(nhat);
+      const double margin = mu ? *mu * pressing - (f + pressing * nhat).norm() : pressing;
+      worst = std::min(worst, margin);
+    }
+    return worst;
+  };
+  auto feasible = [&](double t) { return G(t) >= -tolerance; };
+  constexpr double kTop = 1e6;
+  LoadCapacity capacity;
+  double anchor = 1.0;
+  if (!feasible(anchor)) {
+    bool found = false;
+    for (int k = -120; k <= 120 && !found; ++k) {  // 20 points a decade from 1e-6 to 1e6
+      anchor = std::pow(10.0, k / 20.0);
+      found = feasible(anchor);
+    }
+    if (!found) return capacity;
+  }
+  auto bisect = [&](double good, double bad) {
+    for (int i = 0; i < 200 && std::abs(bad - good) > 1e-13 * std::abs(good); ++i) {
+      const double m = 0.5 * (good + bad);
+      (feasible(m) ? good : bad) = m;
+    }
+    return good;
+  };
+  capacity.max_load_factor = feasible(kTop) ? std::numeric_limits<double>::infinity() : bisect(anchor, kTop);
+  capacity.min_load_factor = feasible(0.0) ? 0.0 : bisect(anchor, 0.0);
+  // At the largest factor t the forces are t (f0 + f1 / t): the grip f1 / t holds the load.
+  const double grip_scale = std::isinf(capacity.max_load_factor) ? 0.0 : 1.0 / capacity.max_load_factor;
+  double normal_sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    normal_sum += -(split.load_share[i] + grip_scale * split.internal[i]).dot(contacts[i].nhat_C);
+  }
+  capacity.grip_force_needed = normal_sum / static_cast<double>(n);
+  return capacity;
 }
 
 }  // namespace grasp::stability

@@ -49,4 +49,26 @@ ForceScaleAnalysis AnalyzeForceScale(const ForceScaledStiffness& H, double L,
                                      const std::optional<Vector6d>& spin_mode,
                                      const ForceScaleSearch& search = {});
 
+/// How much of an external load a grasp's forces carry with their grip. The forces are split
+/// as f_i = f0_i + f1_i (SplitContactForces(): f0 carries the load, f1 is the grip); a load t
+/// times as large with the same grip needs f_i(t) = f1_i + t f0_i.
+struct LoadCapacity {
+  /// The largest t for which every f_i(t) still pushes (-f·n ≥ 0) and, with μ, lies inside its
+  /// friction cone (|f_t| ≤ μ f_n): the grasp holds t × the load with its present grip
+  /// (+∞ when the load share alone is feasible). 0 when not even the given forces are.
+  double max_load_factor{0};
+  /// The smallest t of that range (> 0 when the grip alone is not feasible, e.g. a finger
+  /// that only carries weight).
+  double min_load_factor{0};
+  /// The mean normal force (N) of the smallest grip that holds the load as it is: the grip
+  /// scaled by 1 / max_load_factor (the feasible set is a cone in (grip, load)).
+  double grip_force_needed{0};
+};
+
+/// Computes LoadCapacity. @param normal_only  split into normal forces (the frictionless
+/// model's), else into any forces. @param mu  friction coefficient, or none (pushing only).
+LoadCapacity CalcLoadCapacity(const std::vector<Contact>& contacts, const ExternalLoad& load,
+                              const Eigen::Vector3d& p_ref, const std::optional<double>& mu,
+                              bool normal_only);
+
 }  // namespace grasp::stability

@@ -13,6 +13,7 @@ function(grasp_add_test name)
 endfunction()
 
 grasp_add_test(grasp_stiffness_test stability/grasp_stiffness_test.cc)
+grasp_add_test(coupled_load_test stability/coupled_load_test.cc)
 grasp_add_test(grip_force_test stability/grip_force_test.cc)
 grasp_add_test(modal_analysis_test stability/modal_analysis_test.cc)
 grasp_add_test(grasp_analysis_test stability/grasp_analysis_test.cc)

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 
 namespace grasp::stability::testing {
@@ -18,7 +19,7 @@ struct Local {
   Vector3d c, r_x, r_y, r_z;  // contact point (from Oo) and frame, in O
   double ka, kb, kf;          // curvature along r_z, along r_y, fingertip
   Matrix3d R_f;               // [r_x r_y r_z]
-  Vector3d K;                 // [k_x k_y k_z]
+  Matrix3d K;                 // spring stiffness in Σ_f: diag(k_x, k_y, k_z) or R_fᵀ K_C R_f
   Vector3d f;                 // preload in Σ_f: the finger pushes with -R_f f
   Vector3d delta_o;           // K⁻¹ f (Eq. 11)
 
@@ -33,9 +34,11 @@ struct Local {
     R_f.col(0) = r_x;
     R_f.col(1) = r_y;
     R_f.col(2) = r_z;
-    K = contact.k_C;
+    // The general quadratic spring ½ δᵀ K δ: K_C is given in O, so the energy is that of the
+    // fingertip centre's displacement in O, written here in Σ_f.
+    K = contact.K_C ? Matrix3d(R_f.transpose() * *contact.K_C * R_f) : Matrix3d(contact.k_C.asDiagonal());
     f = -R_f.transpose() * contact.f_C;
-    delta_o = f.cwiseQuotient(K);
+    delta_o = K.lu().solve(f);
   }
   // Surface point S(u, v) and its outward normal N(u, v), in O.
   Vector3d S(const Vector2d& u) const {
@@ -55,10 +58,9 @@ struct Local {
   }
   // Fingertip centre in O when touching at (u, v) (Eq. 10: c_oi + n_oi / κ_f).
   Vector3d Centre(const Vector2d& u) const { return S(u) + N(u) / kf; }
-  double Energy(const Vector3d& delta) const {  // Eq. 12, one contact
-    const Vector3d d = delta_o + delta;
-    return 0.5 * d.dot(K.cwiseProduct(d));
-  }
+  // Eq. 12, one contact, less its constant ½ δ_oᵀ K δ_o (with K δ_o = f): that constant is
+  // large for a soft, preloaded spring, and subtracting it in the differences would cost digits.
+  double Energy(const Vector3d& delta) const { return f.dot(delta) + 0.5 * delta.dot(K * delta); }
 };
 
 struct Motion {  // q ↦ p_ref + x + R (q - p_ref)
@@ -96,7 +98,7 @@ double SolveFrictionless(const Local& k, const Motion& m) {
   auto delta = [&](const Vector2d& u) { return Vector3d(k.R_f.transpose() * (m.Point(k.Centre(u)) - x_f0)); };
   // Eq. 15: the spring force is normal to the surface at the current contact.
   auto h = [&](const Vector2d& u) {
-    const Vector3d force = k.R_f * (k.f + k.K.cwiseProduct(delta(u)));
+    const Vector3d force = k.R_f * (k.f + k.K * delta(u));
     return Vector2d((m.R * k.S_u(u)).dot(force), (m.R * k.S_v(u)).dot(force));
   };
   return k.Energy(delta(SolveNewton(h, 1e-7)));
@@ -110,7 +112,7 @@ double SolveNormalSpring(const Local& k, const Motion& m) {
     return Vector2d(d.y(), d.z());
   };
   const double d_x = delta(SolveNewton(h, 1e-7)).x();
-  return k.f.x() * d_x + 0.5 * k.K.x() * d_x * d_x;  // Eq. 12 less a constant, 1D spring
+  return k.f.x() * d_x + 0.5 * k.K(0, 0) * d_x * d_x;  // Eq. 12 less a constant, 1D spring
 }
 
 /// du/dt of pure rolling: (κ_f S_u + N_u) u̇ + (κ_f S_v + N_v) v̇ = -Ω × N, Ω body rate.
@@ -152,12 +154,18 @@ Matrix6d FiniteDifferenceHessian(const EnergyFn& U, double L) {
   return (4.0 * H_at(0.5 * h) - H_at(h)) / 3.0;  // Richardson: O(h⁴)
 }
 
+/// -F · (point(ε) - point(0)): the work a constant force does on a body-fixed point.
+double LoadEnergy(const std::optional<ExternalLoad>& load, const Motion& m) {
+  if (!load) return 0.0;
+  return -load->force.dot(m.Point(load->point) - load->point);
+}
+
 }  // namespace
 
 double FrictionlessEnergy(const std::vector<Contact>& contacts, const Vector3d& p_ref,
-                          const Vector6d& eps) {
+                          const Vector6d& eps, const std::optional<ExternalLoad>& load) {
   const Motion m(p_ref, eps);
-  double U = 0.0;
+  double U = LoadEnergy(load, m);
   for (const Contact& c : contacts) U += SolveFrictionless(Local(c), m);
   return U;
 }
@@ -171,11 +179,11 @@ double NormalSpringEnergy(const std::vector<Contact>& contacts, const Vector3d& 
 }
 
 double RollingEnergy(const std::vector<Contact>& contacts, const Vector3d& p_ref,
-                     const Vector6d& e, double t) {
+                     const Vector6d& e, double t, const std::optional<ExternalLoad>& load) {
   constexpr int kSteps = 100;
   const Vector3d omega = e.tail<3>();  // R(t) = exp(t [ω×]): the body rate is ω throughout
   const Motion m(p_ref, t * e);
-  double U = 0.0;
+  double U = LoadEnergy(load, m);
   for (const Contact& contact : contacts) {
     const Local k(contact);
     Vector2d u = Vector2d::Zero();
@@ -194,9 +202,9 @@ double RollingEnergy(const std::vector<Contact>& contacts, const Vector3d& p_ref
 }
 
 Matrix6d NumericalFrictionlessHessian(const std::vector<Contact>& contacts, const Vector3d& p_ref,
-                                      double L) {
+                                      double L, const std::optional<ExternalLoad>& load) {
   return FiniteDifferenceHessian(
-      [&](const Vector6d& eps) { return FrictionlessEnergy(contacts, p_ref, eps); }, L);
+      [&](const Vector6d& eps) { return FrictionlessEnergy(contacts, p_ref, eps, load); }, L);
 }
 
 Matrix6d NumericalNormalSpringHessian(const std::vector<Contact>& contacts, const Vector3d& p_ref,
@@ -206,14 +214,14 @@ Matrix6d NumericalNormalSpringHessian(const std::vector<Contact>& contacts, cons
 }
 
 Matrix6d NumericalRollingHessian(const std::vector<Contact>& contacts, const Vector3d& p_ref,
-                                 double L) {
+                                 double L, const std::optional<ExternalLoad>& load) {
   Vector6d scale;
   scale << 1, 1, 1, 1.0 / L, 1.0 / L, 1.0 / L;
   // d²U/dt² along ε = t e, Richardson-extrapolated central differences.
   auto curvature = [&](const Vector6d& e) {
     auto second = [&](double h) {
-      return (RollingEnergy(contacts, p_ref, e, h) - 2.0 * RollingEnergy(contacts, p_ref, e, 0.0) +
-              RollingEnergy(contacts, p_ref, e, -h)) / (h * h);
+      return (RollingEnergy(contacts, p_ref, e, h, load) - 2.0 * RollingEnergy(contacts, p_ref, e, 0.0, load) +
+              RollingEnergy(contacts, p_ref, e, -h, load)) / (h * h);
     };
     const double h = 2e-4 * L;
     return (4.0 * second(0.5 * h) - second(h)) / 3.0;

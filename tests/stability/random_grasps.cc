@@ -1,5 +1,7 @@
 #include "tests/stability/random_grasps.h"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace grasp::stability::testing {
@@ -23,6 +25,35 @@ Vector3d RandomTangent(std::mt19937_64& rng, const Vector3d& n) {
   Vector3d t;
   do { t = RandomUnit(rng); t -= t.dot(n) * n; } while (t.norm() < 1e-2);
   return t.normalized();
+}
+
+/// A random rotation.
+Eigen::Matrix3d RandomRotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+}
+
+/// A coupled stiffness in Σ_f (N/m) of the given kind.
+Eigen::Matrix3d RandomStiffness(std::mt19937_64& rng, Coupling coupling) {
+  const Eigen::Matrix3d R = RandomRotation(rng);
+  switch (coupling) {
+    case Coupling::kRandom:
+      return R * Vector3d(Uniform(rng, 200, 2000), Uniform(rng, 200, 2000), Uniform(rng, 200, 2000)).asDiagonal() *
+             R.transpose();
+    case Coupling::kStrong:
+      return R * Vector3d(30.0, Uniform(rng, 300, 1000), 3000.0).asDiagonal() * R.transpose();
+    case Coupling::kJacobian: {
+      // A planar-ish finger of 4 joints: J's columns are z_j × (tip - joint_j), random.
+      Eigen::Matrix<double, 3, 4> J;
+      for (int j = 0; j < 4; ++j) J.col(j) = RandomUnit(rng).cross(Uniform(rng, 0.02, 0.06) * RandomUnit(rng));
+      Eigen::Vector4d k_q;
+      for (int j = 0; j < 4; ++j) k_q[j] = Uniform(rng, 0.3, 3.0);
+      const Eigen::Matrix3d compliance = J * k_q.cwiseInverse().asDiagonal() * J.transpose();
+      return compliance.inverse();
+    }
+    case Coupling::kSeedSprings: break;
+  }
+  return Eigen::Matrix3d::Identity();
 }
 
 }  // namespace
@@ -95,6 +126,22 @@ std::vector<Contact> RandomEquilibriumGrasp(std::mt19937_64& rng, const RandomGr
       const double kp = kappa * k.kappa_f / (kappa + k.kappa_f);  // κ' of Eq. 21
       const double floor = o.slip_stable ? std::max(0.0, 1.5 * f_x * kp) : 0.0;
       k.k_C[j] = floor + Uniform(rng, 100.0, 1000.0);
+    }
+    if (o.coupling != Coupling::kSeedSprings) {
+      Eigen::Matrix3d R_f;
+      R_f << normal, k.d1_C, normal.cross(k.d1_C);
+      Eigen::Matrix3d K = RandomStiffness(rng, o.coupling);  // in Σ_f
+      if (o.slip_stable) {
+        // Stiffen the tangential block until k_tt - f_x diag(κ') keeps a margin (Eq. 21).
+        const auto kp = [&](double kappa) { return kappa * k.kappa_f / (kappa + k.kappa_f); };
+        Eigen::Matrix2d M = K.bottomRightCorner<2, 2>();
+        M(0, 0) -= f_x * kp(k.kappa1);
+        M(1, 1) -= f_x * kp(k.kappa2);
+        const double lowest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(M).eigenvalues()[0];
+        const double floor = 0.2 * K.diagonal().maxCoeff();
+        if (lowest < floor) K.bottomRightCorner<2, 2>() += (floor - lowest) * Eigen::Matrix2d::Identity();
+      }
+      k.K_C = R_f * K * R_f.transpose();
     }
   }
   return contacts;

@@ -11,6 +11,13 @@ namespace grasp::stability::testing {
 
 enum class Surface { kConvex, kConcave, kMixed };
 enum class Fingertip { kSphere, kCup, kMixed };
+/// How each contact's stiffness is given.
+enum class Coupling {
+  kSeedSprings,  ///< k_C: three springs along the contact frame (the seed's).
+  kRandom,       ///< K_C: random symmetric positive definite, eigenvalues 200–2000 N/m.
+  kStrong,       ///< K_C: condition number about 100, principal axes far from the frame.
+  kJacobian,     ///< K_C = (J K_q⁻¹ Jᵀ)⁻¹ of a random 4-joint finger (links 2–6 cm, 0.3–3 N·m/rad).
+};
 
 struct RandomGraspOptions {
   int contacts{3};  ///< n ≥ 2; n = 2 gives an antipodal pinch.
@@ -19,8 +26,10 @@ struct RandomGraspOptions {
   /// Tilt of the normals away from the forces (rad): 0 gives normal forces (frictionless);
   /// > 0 gives tangential preloads inside a cone of that half-angle.
   double max_force_tilt{0.0};
-  /// Choose tangential stiffnesses that satisfy Eq. 21 with a margin.
+  /// Choose tangential stiffnesses that satisfy Eq. 21 with a margin (for K_C: its tangential
+  /// block stiffened until k_tt - f_x diag(κ') ≻ 0 with a margin).
   bool slip_stable{true};
+  Coupling coupling{Coupling::kSeedSprings};
 };
 
 /// A grasp with Σ f = 0 and Σ c × f = 0 (to rounding), contacts within about 0.1 m of the
