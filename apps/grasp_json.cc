@@ -18,7 +18,7 @@ using namespace json_read;  // NOLINT: the strict readers
 Contact ReadContact(const json& j, const std::string& source, const std::string& path) {
   if (!j.is_object()) Fail(source, path, "expected an object, got " + TypeName(j));
   CheckKeys(j, {"position", "normal", "principal_direction", "curvatures", "fingertip_curvature",
-                "fingertip_radius", "stiffness", "force"},
+                "fingertip_radius", "stiffness", "stiffness_matrix", "force"},
             source, path);
   Contact c;
   c.p_OC = ReadVector<3>(Require(j, "position", source, path), source, path + ".position");
@@ -45,7 +45,16 @@ Contact ReadContact(const json& j, const std::string& source, const std::string&
     }
     c.kappa_f = 1.0 / r;
   }
-  c.k_C = ReadVector<3>(Require(j, "stiffness", source, path), source, path + ".stiffness");
+  const bool has_springs = j.contains("stiffness"), has_matrix = j.contains("stiffness_matrix");
+  if (has_springs == has_matrix) {
+    Fail(source, path, has_springs ? "give stiffness or stiffness_matrix, not both"
+                                   : "missing field \"stiffness\" (or \"stiffness_matrix\")");
+  }
+  if (has_springs) {
+    c.k_C = ReadVector<3>(j["stiffness"], source, path + ".stiffness");
+  } else {
+    c.K_C = ReadMatrix3(j["stiffness_matrix"], source, path + ".stiffness_matrix");
+  }
   c.f_C = ReadVector<3>(Require(j, "force", source, path), source, path + ".force");
   return c;
 }
@@ -75,17 +84,18 @@ const char* ToString(stability::OptimumLocation location) {
 
 json Finite(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
-json GripToJson(const stability::ForceScaleAnalysis& grip, double grip_force) {
+json GripToJson(const stability::ModelAnalysis& m) {
+  const stability::ForceScaleAnalysis& grip = m.grip;
   json intervals = json::array();
   for (const auto& in : grip.stable) {
-    intervals.push_back({{"lower", in.lower * grip_force},
-                         {"upper", in.upper_bounded ? json(in.upper * grip_force) : json(nullptr)},
+    intervals.push_back({{"lower", m.GripForceAt(in.lower)},
+                         {"upper", in.upper_bounded ? json(m.GripForceAt(in.upper)) : json(nullptr)},
                          {"lower_scale", in.lower},
                          {"upper_scale", in.upper_bounded ? json(in.upper) : json(nullptr)}});
   }
   json j = {{"stable_ranges", intervals}};
   if (grip.optimal_scale) {
-    j["optimal_grip_force"] = *grip.optimal_scale * grip_force;
+    j["optimal_grip_force"] = m.GripForceAt(*grip.optimal_scale);
     j["optimal_scale"] = *grip.optimal_scale;
     j["optimal_ranking_value"] = grip.optimal_ranking_value;
     j["optimum_location"] = ToString(grip.optimum_location);
@@ -98,7 +108,7 @@ json GripToJson(const stability::ForceScaleAnalysis& grip, double grip_force) {
   return j;
 }
 
-json ModelToJson(const stability::ModelAnalysis& m, double grip_force) {
+json ModelToJson(const stability::ModelAnalysis& m) {
   json j;
   j["defined"] = m.defined;
   if (!m.defined) {
@@ -131,7 +141,7 @@ json ModelToJson(const stability::ModelAnalysis& m, double grip_force) {
   j["stable_excluding_spin"] = m.stable_excluding_spin;
   j["ranking_value"] = Finite(m.ranking_value);
   j["ranking_excludes_spin_mode"] = m.modes.spin_mode_excluded;
-  j["force_range"] = GripToJson(m.grip, grip_force);
+  j["force_range"] = GripToJson(m);
   return j;
 }
 
@@ -148,8 +158,7 @@ std::string Row(const stability::Vector6d& v) {
   return s;
 }
 
-void FormatModel(std::ostringstream& out, const char* title, const stability::ModelAnalysis& m,
-                 double grip_force) {
+void FormatModel(std::ostringstream& out, const char* title, const stability::ModelAnalysis& m) {
   out << title << "\n";
   if (!m.defined) {
     out << "  not defined: " << m.undefined_reason << "\n";
@@ -173,17 +182,17 @@ void FormatModel(std::ostringstream& out, const char* title, const stability::Mo
     out << "  stable grip force: none in the searched range\n";
   }
   for (const auto& in : m.grip.stable) {
-    out << "  stable grip force: " << Num(in.lower * grip_force) << " N < f < "
-        << (in.upper_bounded ? Num(in.upper * grip_force) + " N" : "(unbounded in the search)")
+    out << "  stable grip force: " << Num(m.GripForceAt(in.lower)) << " N < f < "
+        << (in.upper_bounded ? Num(m.GripForceAt(in.upper)) + " N" : "(unbounded in the search)")
         << "\n";
   }
   if (m.grip.optimal_scale) {
     out << "  optimal grip force: ";
     if (m.grip.optimum_location == stability::OptimumLocation::kVanishingForce) {
-      out << "tends to 0 N (stiffest as the force vanishes; λ_min → "
+      out << "tends to " << Num(m.grip_at_zero) << " N (stiffest as the grip vanishes; λ_min → "
           << Num(m.grip.optimal_ranking_value) << " N/m)\n";
     } else {
-      out << Num(*m.grip.optimal_scale * grip_force) << " N (λ_min "
+      out << Num(m.GripForceAt(*m.grip.optimal_scale)) << " N (λ_min "
           << Num(m.grip.optimal_ranking_value) << " N/m"
           << (m.grip.optimum_location == stability::OptimumLocation::kSearchLimit
                   ? ", still rising at the top of the search"
@@ -205,7 +214,8 @@ GraspInput ParseGraspJson(const std::string& text, const std::string& source) {
     Fail(source, "", "not valid JSON (" + (pos == std::string::npos ? what : what.substr(pos + 2)) + ")");
   }
   if (!root.is_object()) Fail(source, "", "expected a JSON object at the top, got " + TypeName(root));
-  CheckKeys(root, {"reference_point", "contacts", "characteristic_length", "name", "comment"},
+  CheckKeys(root,
+            {"reference_point", "contacts", "characteristic_length", "external_load", "friction", "name", "comment"},
             source, "");
   GraspInput g;
   if (root.contains("reference_point")) {
@@ -216,6 +226,20 @@ GraspInput ParseGraspJson(const std::string& text, const std::string& source) {
     const double L = ReadNumber(root["characteristic_length"], source, "characteristic_length");
     if (!(L > 0.0)) Fail(source, "characteristic_length", "must be > 0 (m)");
     g.characteristic_length = L;
+  }
+  if (root.contains("external_load")) {
+    const json& load = root["external_load"];
+    if (!load.is_object()) Fail(source, "external_load", "expected an object, got " + TypeName(load));
+    CheckKeys(load, {"force", "point"}, source, "external_load");
+    stability::ExternalLoad l;
+    l.force = ReadVector<3>(Require(load, "force", source, "external_load"), source, "external_load.force");
+    l.point = ReadVector<3>(Require(load, "point", source, "external_load"), source, "external_load.point");
+    g.external_load = l;
+  }
+  if (root.contains("friction")) {
+    const double mu = ReadNumber(root["friction"], source, "friction");
+    if (!(mu >= 0.0)) Fail(source, "friction", "must be >= 0");
+    g.friction = mu;
   }
   for (const char* key : {"name", "comment"}) {
     if (root.contains(key) && !root[key].is_string()) {
@@ -243,15 +267,32 @@ std::string NoReferencePointWarning(const std::string& source) {
 json ContactsToJson(const std::vector<Contact>& contacts) {
   json a = json::array();
   for (const Contact& c : contacts) {
-    a.push_back({{"position", ToJson(c.p_OC)},
-                 {"normal", ToJson(c.nhat_C)},
-                 {"principal_direction", ToJson(c.d1_C)},
-                 {"curvatures", json::array({c.kappa1, c.kappa2})},
-                 {"fingertip_curvature", c.kappa_f},
-                 {"stiffness", ToJson(c.k_C)},
-                 {"force", ToJson(c.f_C)}});
+    json j = {{"position", ToJson(c.p_OC)},
+              {"normal", ToJson(c.nhat_C)},
+              {"principal_direction", ToJson(c.d1_C)},
+              {"curvatures", json::array({c.kappa1, c.kappa2})},
+              {"fingertip_curvature", c.kappa_f},
+              {"force", ToJson(c.f_C)}};
+    if (c.K_C) {
+      j["stiffness_matrix"] = json::array();
+      for (int r = 0; r < 3; ++r) j["stiffness_matrix"].push_back(ToJson(Eigen::Vector3d(c.K_C->row(r).transpose())));
+    } else {
+      j["stiffness"] = ToJson(c.k_C);
+    }
+    a.push_back(j);
   }
   return a;
+}
+
+json LoadToJson(const stability::ExternalLoad& load) {
+  return {{"force", ToJson(load.force)}, {"point", ToJson(load.point)}};
+}
+
+json LoadCapacityToJson(const std::optional<stability::LoadCapacity>& c) {
+  if (!c) return nullptr;
+  return {{"max_load_factor", Finite(c->max_load_factor)},
+          {"min_load_factor", c->min_load_factor},
+          {"grip_force_needed", c->grip_force_needed}};
 }
 
 json AnalysisToJson(const stability::GraspAnalysis& a) {
@@ -262,19 +303,24 @@ json AnalysisToJson(const stability::GraspAnalysis& a) {
                                {"moment", ToJson(a.net_moment)},
                                {"in_equilibrium", a.in_equilibrium}};
   j["grip_force"] = a.grip_force;
-  j["frictionless"] = ModelToJson(a.frictionless, a.grip_force);
+  j["frictionless"] = ModelToJson(a.frictionless);
   j["frictionless"]["slip_unstable_contacts"] = a.slip_unstable_contacts;
   json slip = json::array();
   for (const auto& s : a.slip) {
-    slip.push_back({{"margins", json::array({s.margin_d1, s.margin_d2})}, {"holds", s.holds}});
+    slip.push_back({{"margins", json::array({s.margin_d1, s.margin_d2})}, {"min_margin", s.margin_min}, {"holds", s.holds}});
   }
   j["frictionless"]["slip_conditions"] = slip;
-  j["frictional"] = ModelToJson(a.frictional, a.grip_force);
+  j["frictional"] = ModelToJson(a.frictional);
   j["difference"] = a.difference ? ToJson(*a.difference) : json(nullptr);
   j["verdict"] = stability::ToString(a.verdict);
   j["verdict_excluding_spin"] =
       a.verdict_excluding_spin ? json(stability::ToString(*a.verdict_excluding_spin)) : json(nullptr);
   j["spin_mode"] = a.spin_mode ? ToJson(*a.spin_mode) : json(nullptr);
+  j["external_load"] = a.load ? LoadToJson(*a.load) : json(nullptr);
+  j["load_capacity"] = a.load_capacity_frictional || a.load_capacity_frictionless
+                           ? json{{"frictionless", LoadCapacityToJson(a.load_capacity_frictionless)},
+                                  {"frictional", LoadCapacityToJson(a.load_capacity_frictional)}}
+                           : json(nullptr);
   j["warnings"] = a.warnings;
   return j;
 }
@@ -296,8 +342,21 @@ std::string FormatAnalysis(const stability::GraspAnalysis& a) {
           << "\n";
     }
   }
-  FormatModel(out, "frictionless H^s (Eqs. 16-20):", a.frictionless, a.grip_force);
-  FormatModel(out, "frictional H^r (Eq. 23):", a.frictional, a.grip_force);
+  FormatModel(out, "frictionless H^s (Eqs. 16-20):", a.frictionless);
+  FormatModel(out, "frictional H^r (Eq. 23):", a.frictional);
+  auto capacity = [&](const char* what, const std::optional<stability::LoadCapacity>& c) {
+    if (!c) return;
+    out << "load capacity, " << what << ": ";
+    if (c->max_load_factor == 0.0) {
+      out << "the forces do not hold the load\n";
+      return;
+    }
+    out << (std::isinf(c->max_load_factor) ? std::string("any multiple of the load")
+                                           : "up to " + Num(c->max_load_factor) + " x the load")
+        << " with this grip; grip force needed for the load: " << Num(c->grip_force_needed) << " N\n";
+  };
+  capacity("normal forces", a.load_capacity_frictionless);
+  capacity("forces in the friction cones", a.load_capacity_frictional);
   if (a.spin_mode) {
     out << "note: the contacts are collinear; spin about their line has zero stiffness in both "
            "models (no torsion in the spring model) and is left out of the ranking\n";

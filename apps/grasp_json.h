@@ -19,6 +19,8 @@ struct GraspInput {
   Eigen::Vector3d reference_point{Eigen::Vector3d::Zero()};  ///< m, in O; the origin when not given.
   bool reference_point_given{false};  ///< the file has `reference_point`.
   std::optional<double> characteristic_length;                ///< m.
+  std::optional<stability::ExternalLoad> external_load;       ///< `external_load`: N, m, in O.
+  std::optional<double> friction;  ///< `friction` μ ≥ 0: the cones of the load capacity.
 };
 
 /// Parses a grasp file's text. Strict: unknown keys, wrong types, missing fields and
@@ -33,6 +35,10 @@ std::string NoReferencePointWarning(const std::string& source);
 
 /// The contacts of a grasp in the input schema, so that it can be fed back.
 nlohmann::json ContactsToJson(const std::vector<stability::Contact>& contacts);
+
+/// An external load as {"force", "point"}, and a load capacity (or null).
+nlohmann::json LoadToJson(const stability::ExternalLoad& load);
+nlohmann::json LoadCapacityToJson(const std::optional<stability::LoadCapacity>& capacity);
 
 /// The analysis as the `grasp-stability --json` object (see docs/grasp-format.md).
 nlohmann::json AnalysisToJson(const stability::GraspAnalysis& analysis);

@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
     options.characteristic_length = grasp.characteristic_length;
     if (length > 0.0) options.characteristic_length = length;
     options.analyze_grip_force = !no_grip;
+    options.load = grasp.external_load;
+    options.friction = grasp.friction;
     auto analysis = grasp::stability::AnalyzeGrasp(grasp.contacts, grasp.reference_point, options);
     // The eigenvalues depend on the point the stiffness is taken about: an answer must not
     // change silently because the point was left out.

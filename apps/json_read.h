@@ -39,6 +39,17 @@ Eigen::Matrix<double, N, 1> ReadVector(const json& j, const std::string& source,
   return v;
 }
 
+/// A 3×3 matrix as a list of 3 rows of 3 numbers.
+inline Eigen::Matrix3d ReadMatrix3(const json& j, const std::string& source, const std::string& path) {
+  if (!j.is_array() || j.size() != 3) {
+    Fail(source, path, "expected a 3x3 matrix as 3 rows of 3 numbers, got " +
+                           (j.is_array() ? "an array of " + std::to_string(j.size()) : TypeName(j)));
+  }
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r) m.row(r) = ReadVector<3>(j[r], source, path + "[" + std::to_string(r) + "]").transpose();
+  return m;
+}
+
 inline void CheckKeys(const json& object, const std::set<std::string>& allowed, const std::string& source,
                const std::string& path) {
   for (const auto& item : object.items()) {

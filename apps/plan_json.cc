@@ -392,7 +392,7 @@ std::string PlanToCsv(const planner::GraspPlanResult& result) {
     const stability::GraspAnalysis& a = g.analysis;
     auto num = [](double x) { return std::isfinite(x) ? std::to_string(x) : std::string(); };
     std::ostringstream optimal;
-    if (a.frictionless.grip.optimal_scale) optimal << std::setprecision(10) << *a.frictionless.grip.optimal_scale * a.grip_force;
+    if (a.frictionless.grip.optimal_scale) optimal << std::setprecision(10) << a.frictionless.GripForceAt(*a.frictionless.grip.optimal_scale);
     out << i + 1 << "," << planner::ToString(g.family) << "," << num(g.ranking_value) << ",\""
         << stability::ToString(a.verdict) << "\"," << num(a.frictional.ranking_value) << "," << a.grip_force << ","
         << optimal.str() << "," << g.contacts.size();
@@ -426,7 +426,7 @@ void FormatRows(std::ostringstream& out, const std::vector<planner::PlannedGrasp
     if (ranked.grip.optimal_scale) {
       grip = ranked.grip.optimum_location == stability::OptimumLocation::kVanishingForce
                  ? std::string("->0")  // stiffest as the force vanishes
-                 : Fixed(*ranked.grip.optimal_scale * a.grip_force);
+                 : Fixed(ranked.GripForceAt(*ranked.grip.optimal_scale));
     }
     const std::string other_value = other.defined ? Fixed(other.ranking_value) : std::string("undefined");
     out << std::left << std::setw(5) << i + 1 << std::setw(17) << planner::ToString(g.family) << std::right

@@ -34,6 +34,21 @@ ModelAnalysis AnalyzeModel(const ForceScaledStiffness& H, double L,
   return m;
 }
 
+/// Sets the model's map from force scale to grip force (ModelAnalysis::GripForceAt()).
+void SetGripScale(const std::vector<Contact>& contacts, const Vector3d& p_ref, const GraspAnalysisOptions& options,
+                  double grip_force, bool normal_only, ModelAnalysis* m) {
+  if (!options.load) {
+    m->grip_per_scale = grip_force;
+    return;
+  }
+  const ForceSplit split = SplitContactForces(contacts, *options.load, p_ref, normal_only);
+  const double n = static_cast<double>(contacts.size());
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    m->grip_at_zero += -split.load_share[i].dot(contacts[i].nhat_C) / n;
+    m->grip_per_scale += -split.internal[i].dot(contacts[i].nhat_C) / n;
+  }
+}
+
 Verdict VerdictOf(bool frictionless_stable, bool frictional_stable) {
   if (frictionless_stable) return Verdict::kStableWithOrWithoutFriction;
   if (frictional_stable) return Verdict::kStableWithFriction;
@@ -77,6 +92,7 @@ GraspAnalysis AnalyzeGrasp(const std::vector<Contact>& contacts, const Vector3d&
     normal_sum += NormalForce(c);
     if (TangentialForce(c) > kNormalForceTolerance * c.f_C.norm()) tangential.push_back(int(i));
   }
+  g.load = options.load;
   if (options.load) {
     const ExternalLoad& load = *options.load;
     if (!load.force.allFinite()) throw std::invalid_argument("external_load.force is not finite");
@@ -120,6 +136,7 @@ GraspAnalysis AnalyzeGrasp(const std::vector<Contact>& contacts, const Vector3d&
       if (!g.slip[i].holds) g.slip_unstable_contacts.push_back(static_cast<int>(i));
     }
     g.frictionless = AnalyzeModel(Hs, L, g.spin_mode, options);
+    SetGripScale(contacts, p_ref, options, g.grip_force, true, &g.frictionless);
     if (options.load) {
       g.load_capacity_frictionless = CalcLoadCapacity(contacts, *options.load, p_ref, std::nullopt, true);
     }
@@ -134,6 +151,7 @@ GraspAnalysis AnalyzeGrasp(const std::vector<Contact>& contacts, const Vector3d&
 
   // Rolling model, Eq. 23.
   g.frictional = AnalyzeModel(MakeRollingStiffness(contacts, p_ref, options.load), L, g.spin_mode, options);
+  SetGripScale(contacts, p_ref, options, g.grip_force, false, &g.frictional);
   if (options.load) {
     g.load_capacity_frictional = CalcLoadCapacity(contacts, *options.load, p_ref, options.friction, false);
   }

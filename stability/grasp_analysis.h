@@ -71,6 +71,11 @@ struct ModelAnalysis {
   /// modes.ranking_value, or -∞ when a contact violates Eq. 21 (the seed: λ(H^s) = -∞).
   double ranking_value{0};
   ForceScaleAnalysis grip;  ///< force-scale analysis (when requested).
+  /// The grip force (mean normal force, N) at force scale s is grip_at_zero + s grip_per_scale:
+  /// s × the grip force without a load; with one, the load share's mean normal force plus s ×
+  /// the internal share's.
+  double grip_at_zero{0}, grip_per_scale{0};
+  double GripForceAt(double s) const { return grip_at_zero + s * grip_per_scale; }
 };
 
 struct GraspAnalysis {
@@ -93,6 +98,7 @@ struct GraspAnalysis {
   Verdict verdict{Verdict::kUnstable};  ///< from `stable` of both models.
   /// For collinear contacts (spin_mode set): the verdict on the modes other than the spin.
   std::optional<Verdict> verdict_excluding_spin;
+  std::optional<ExternalLoad> load;  ///< as given in the options.
   /// With a load: how much of it the forces of each model carry (CalcLoadCapacity()); the
   /// frictionless one only when H^s is defined.
   std::optional<LoadCapacity> load_capacity_frictionless, load_capacity_frictional;

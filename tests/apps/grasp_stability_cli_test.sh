@@ -58,6 +58,13 @@ variant zerok '"stiffness": \[1000, 800, 800\]' '"stiffness": [0, 0, 0]'
 variant tangential '"force": \[-5, 0, 0\]' '"force": [-5, 0, 1]'
 variant unbalanced '"force": \[-5, 0, 0\]' '"force": [-9, 0, 0]'
 variant nonormal '"normal": \[1, 0, 0\], ' ''
+variant bothk '"stiffness": \[1000, 800, 800\]' '"stiffness": [1000, 800, 800], "stiffness_matrix": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]'
+variant notpd '"stiffness": \[1000, 800, 800\]' '"stiffness_matrix": [[1000, 0, 0], [0, 800, 900], [0, 900, 800]]'
+variant asym '"stiffness": \[1000, 800, 800\]' '"stiffness_matrix": [[1000, 5, 0], [0, 800, 0], [0, 0, 800]]'
+variant matrixrows '"stiffness": \[1000, 800, 800\]' '"stiffness_matrix": [[1000, 0, 0], [0, 800, 0]]'
+variant loadkey '{"contacts"' '{"external_load": {"force": [0, 0, -1], "at": [0, 0, 0]}, "contacts"'
+variant loadpoint '{"contacts"' '{"external_load": {"force": [0, 0, -1]}, "contacts"'
+variant negmu '{"contacts"' '{"friction": -0.5, "contacts"'
 head -3 "$tmp/base.json" | sed 's/},$/}]}/' >"$tmp/single.json"
 printf '{"contacts": [{"position": [0, 0, 1e999]}]}' >"$tmp/overflow.json"
 check "base fixture" 0 "" no -- "$tmp/base.json"
@@ -77,6 +84,13 @@ check "wrong type" 2 "contacts\[0\]\.force\[2\]: expected a number, got string" 
 check "one contact" 2 "at least 2 contacts; got 1" yes -- "$tmp/single.json"
 check "non-finite" 2 "not valid JSON \(number overflow parsing '1e999'\)" yes -- "$tmp/overflow.json"
 check "missing field" 2 "contacts\[0\]: missing field \"normal\"" yes -- "$tmp/nonormal.json"
+check "stiffness and stiffness_matrix" 2 "contacts\[0\]: give stiffness or stiffness_matrix, not both" yes -- "$tmp/bothk.json"
+check "stiffness_matrix not PD" 2 "contacts\[0\]\.stiffness_matrix is not positive definite" yes -- "$tmp/notpd.json"
+check "stiffness_matrix not symmetric" 2 "contacts\[0\]\.stiffness_matrix is not symmetric" yes -- "$tmp/asym.json"
+check "stiffness_matrix rows" 2 "contacts\[0\]\.stiffness_matrix: expected a 3x3 matrix" yes -- "$tmp/matrixrows.json"
+check "external_load unknown field" 2 "external_load\.at: unknown field" yes -- "$tmp/loadkey.json"
+check "external_load point missing" 2 "external_load: missing field \"point\"" yes -- "$tmp/loadpoint.json"
+check "negative friction" 2 "friction: must be >= 0" yes -- "$tmp/negmu.json"
 check "non-tangent direction" 2 "contacts\[0\]\.principal_direction .* is not tangent" yes -- "$tmp/nontangent.json"
 # Accepted, with what the model can say: a zero spring (its limit), a tangential force (the
 # frictionless model is undefined, the frictional one analysed), a grasp out of equilibrium
@@ -88,6 +102,15 @@ if grep -q "not defined: the frictionless model needs normal contact forces" "$t
   echo "FAIL tangential force: no 'not defined' line"; failed=$((failed + 1)); fi
 check "far from equilibrium" 0 "warning: the grasp is not in equilibrium" no -- "$tmp/unbalanced.json"
 if grep -q "(NOT in equilibrium)" "$tmp/out"; then ok; else echo "FAIL unbalanced: no NOT in equilibrium"; failed=$((failed + 1)); fi
+# A weight carried by friction (issue 13): in equilibrium only with the load; the grip holds
+# 2 mu g / W = 1.92 times it, and W / (2 mu) = 4.17 N of grip would do.
+check "loaded pinch" 0 "" no -- "$ex/loaded_pinch_coupled.json" --json
+if jq -e '.equilibrium_residual.in_equilibrium and (.load_capacity.frictional.max_load_factor - 1.92 | fabs < 1e-6)
+          and (.load_capacity.frictional.grip_force_needed - 4.1666667 | fabs < 1e-6) and .external_load.force[2] == -5
+          and .frictional.stable' "$tmp/out" >/dev/null; then ok; else
+  echo "FAIL loaded pinch: $(jq -c '{e: .equilibrium_residual, l: .load_capacity}' "$tmp/out")"; failed=$((failed + 1)); fi
+jq 'del(.external_load)' "$ex/loaded_pinch_coupled.json" >"$tmp/unloaded.json"
+check "pinch without its load" 0 "not in equilibrium" no -- "$tmp/unloaded.json"
 check "unknown flag" 2 "--frobnicate" yes -- "$ex/seed_grasp_II.json" --frobnicate
 check "bad length" 2 "characteristic-length" yes -- "$ex/seed_grasp_II.json" --characteristic-length -1
 check "no argument" 2 "GRASP is required" yes --
