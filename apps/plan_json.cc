@@ -34,7 +34,7 @@ std::vector<std::pair<std::string, double>> JointValues(const json& j, const std
 planner::HandModel ParseUrdfHand(const json& j, const std::string& source, const planner::HandModel& defaults,
                                  bool validate) {
   CheckKeys(j, {"name", "comment", "urdf", "palm_link", "approach_axis", "fingers", "couplings", "preshape",
-                "pregrasp", "stiffness", "grip_force", "friction", "table"},
+                "pregrasp", "stiffness", "joint_stiffness", "structure_stiffness", "grip_force", "friction", "table"},
             source, "");
   auto text = [&](const json& o, const char* key, const std::string& path) {
     const json& v = Require(o, key, source, path);
@@ -110,6 +110,16 @@ planner::HandModel ParseUrdfHand(const json& j, const std::string& source, const
     if (p.contains("retreat")) spec.retreat = ReadNumber(p["retreat"], source, "pregrasp.retreat");
     if (p.contains("open")) spec.open = JointValues(p["open"], source, "pregrasp.open");
   }
+  if (j.contains("joint_stiffness")) {
+    const json& k = j["joint_stiffness"];
+    if (k.is_number()) {
+      spec.joint_stiffness_all = ReadNumber(k, source, "joint_stiffness");
+    } else {
+      spec.joint_stiffness = JointValues(k, source, "joint_stiffness");
+    }
+  }
+  if (j.contains("structure_stiffness"))
+    spec.structure_stiffness = ReadNumber(j["structure_stiffness"], source, "structure_stiffness");
   std::shared_ptr<const planner::ArticulatedHand> hand;
   try {
     hand = planner::LoadUrdfHand(spec);

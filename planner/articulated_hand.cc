@@ -56,6 +56,27 @@ bool ArticulatedHand::WithinLimits(const Eigen::VectorXd& x, double slack) const
   return true;
 }
 
+Eigen::Matrix3d ArticulatedHand::FingertipStiffness(int finger, const Eigen::VectorXd& x,
+                                                    const Eigen::Vector3d& p_B) const {
+  std::vector<Eigen::Isometry3d> X_BL;
+  LinkPoses(x, &X_BL);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, num_variables());
+  for (int j : fingers[finger].joints) {
+    const HandJoint& joint = joints[j];
+    if (joint.variable < 0) continue;
+    const Eigen::Isometry3d& X_BC = X_BL[joint.child];
+    const Eigen::Vector3d a = X_BC.linear() * joint.axis;
+    J.col(joint.variable) += joint.multiplier * (joint.type == JointType::kPrismatic
+                                                     ? a
+                                                     : Eigen::Vector3d(a.cross(p_B - X_BC.translation())));
+  }
+  // Compliances in series: the servos' through the Jacobian, and the links' own.
+  const Eigen::Matrix3d compliance = J * variable_stiffness.cwiseInverse().asDiagonal() * J.transpose() +
+                                     Eigen::Matrix3d::Identity() / structure_stiffness;
+  Eigen::Matrix3d K = compliance.inverse();
+  return 0.5 * (K + K.transpose());
+}
+
 int ArticulatedHand::RigidParentOf(int link) const {
   while (links[link].parent_joint >= 0 && !joints[links[link].parent_joint].moves())
     link = joints[links[link].parent_joint].parent;
@@ -457,6 +478,33 @@ std::shared_ptr<const ArticulatedHand> LoadUrdfHand(const UrdfHandSpec& spec) {
     }
   }
   if (!(spec.retreat >= 0) || !std::isfinite(spec.retreat)) Fail(file, "pregrasp.retreat must be ≥ 0 m");
+  if (spec.structure_stiffness) {
+    if (!(*spec.structure_stiffness > 0) || !std::isfinite(*spec.structure_stiffness))
+      Fail(file, "structure_stiffness must be > 0 N/m");
+    hand->structure_stiffness = *spec.structure_stiffness;
+  }
+  if (spec.joint_stiffness_all || !spec.joint_stiffness.empty()) {
+    const double all = spec.joint_stiffness_all.value_or(std::numeric_limits<double>::quiet_NaN());
+    hand->variable_stiffness = Eigen::VectorXd::Constant(hand->num_variables(), all);
+    for (const auto& [name, value] : spec.joint_stiffness) {
+      const int j = FindJoint(*hand, name, file, "joint_stiffness");
+      const HandJoint& joint = hand->joints[j];
+      if (joint.variable < 0 || hand->variables[joint.variable].joint != j)
+        Fail(file, "joint_stiffness '" + name + "': not an independent joint (fixed, mimic or coupled): give its leader's");
+      hand->variable_stiffness[joint.variable] = value;
+    }
+    for (const Finger& f : hand->fingers) {
+      for (int j : f.joints) {
+        const int k = hand->joints[j].variable;
+        if (k < 0) continue;
+        const double value = hand->variable_stiffness[k];
+        const std::string& leader = hand->joints[hand->variables[k].joint].name;
+        if (std::isnan(value)) Fail(file, "joint_stiffness: no value for joint '" + leader + "', which moves finger '" + f.name + "'");
+        if (!(value > 0) || !std::isfinite(value))
+          Fail(file, "joint_stiffness '" + leader + "' = " + std::to_string(value) + ": must be > 0 (N m/rad)");
+      }
+    }
+  }
   hand->retreat = spec.retreat;
   std::vector<Eigen::Isometry3d> X;
   hand->LinkPoses(hand->preshape, &X);

@@ -111,7 +111,23 @@ class ArticulatedHand {
   /// seeded random postures (MoveIt's rule for coarse collision bodies that always overlap).
   std::vector<std::pair<int, int>> self_collision_pairs;
 
+  /// Each independent variable's servo stiffness (N·m/rad, or N/m for a prismatic joint), from
+  /// the hand file's `joint_stiffness`; empty when it gives none (the contacts then keep the
+  /// HandModel's three springs).
+  Eigen::VectorXd variable_stiffness;
+  /// The links' own stiffness in series with the servos (N/m, isotropic; `structure_stiffness`):
+  /// a finger with fewer than three joints would otherwise be rigid across them.
+  double structure_stiffness{kDefaultStructureStiffness};
+  static constexpr double kDefaultStructureStiffness = 1e5;
+
   int num_variables() const { return static_cast<int>(variables.size()); }
+  /// The translational stiffness (N/m, in B, 3×3 symmetric positive definite) of finger `finger`
+  /// at point p_B (m, in B; on its tip link) at variables x: K = (J K_q⁻¹ Jᵀ + I / k_s)⁻¹, J the
+  /// point's Jacobian over the finger's independent variables (a mimic or coupled joint adds its
+  /// column times its multiplier to its leader's), K_q = diag(variable_stiffness), k_s
+  /// structure_stiffness. The servos' own geometric term (∂Jᵀ/∂x f under a preload) is left out.
+  /// @pre variable_stiffness is set.
+  Eigen::Matrix3d FingertipStiffness(int finger, const Eigen::VectorXd& x, const Eigen::Vector3d& p_B) const;
   /// Every joint's position from the variables: q_j = multiplier_j x_k + offset_j (0 for a
   /// fixed joint). x: num_variables().
   Eigen::VectorXd JointPositions(const Eigen::VectorXd& x) const;
@@ -153,6 +169,11 @@ struct UrdfHandSpec {
   };
   std::vector<Coupling> couplings;
   std::vector<std::pair<std::string, double>> preshape;  ///< independent joint → value.
+  /// `joint_stiffness`: one value for every independent joint, or per independent joint (every
+  /// one that moves a finger must then be named). N·m/rad (N/m prismatic), > 0.
+  std::optional<double> joint_stiffness_all;
+  std::vector<std::pair<std::string, double>> joint_stiffness;
+  std::optional<double> structure_stiffness;  ///< N/m, > 0.
   std::vector<std::pair<std::string, double>> open;
   double retreat{0.05};
 };

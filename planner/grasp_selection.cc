@@ -84,6 +84,9 @@ Placed PlaceExactly(const ContactSet& set, const PlacementContext& ctx, const Ob
     // The fingertips where forward kinematics puts them (a pad's face centre, not the
     // proxy sphere's centre).
     p.placement.centres = posture.fingertip_centres;
+    // The hand's own compliance at this posture replaces the nominal springs (issue 13).
+    for (std::size_t i = 0; i < posture.fingertip_stiffness.size(); ++i)
+      p.placement.contacts[i].K_C = posture.fingertip_stiffness[i];
     p.posture = std::move(posture);
   }
   p.rank = Rank(p.placement.contacts, ctx, settings.model);

@@ -32,6 +32,10 @@ struct HandPosture {
   /// τ = Jᵀ f: each joint's torque (N·m, or N for a prismatic joint) holding the planned
   /// contact forces, by joint index (0 for fixed joints and joints no finger needs).
   Eigen::VectorXd joint_torques;
+  /// Each contact's fingertip stiffness K_C (N/m, in O) from the joint servos at this posture
+  /// (ArticulatedHand::FingertipStiffness() at the sphere's centre or at the contact on a pad);
+  /// empty when the hand file gives no joint_stiffness.
+  std::vector<Eigen::Matrix3d> fingertip_stiffness;
   /// The pre-grasp: the palm backed off along its approach by ArticulatedHand::retreat, the
   /// fingers opened toward ArticulatedHand::open.
   Eigen::Isometry3d pregrasp_X_OB{Eigen::Isometry3d::Identity()};

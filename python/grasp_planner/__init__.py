@@ -69,8 +69,7 @@ def load_plan(path):
 # The grasp-file contact fields and the array shape each takes per contact.
 _CONTACT_FIELDS = (("position", "positions", 3), ("normal", "normals", 3),
                    ("principal_direction", "principal_directions", 3), ("curvatures", "curvatures", 2),
-                   ("fingertip_curvature", "fingertip_curvature", 1), ("stiffness", "stiffness", 3),
-                   ("force", "forces", 3))
+                   ("fingertip_curvature", "fingertip_curvature", 1), ("force", "forces", 3))
 
 
 def _checked(name, value, n, width):
@@ -94,7 +93,8 @@ def _checked(name, value, n, width):
 
 def analyze_grasp(contacts=None, *, reference_point=None, characteristic_length=None, positions=None,
                   normals=None, principal_directions=None, curvatures=None, forces=None, stiffness=None,
-                  fingertip_curvature=None, grip_force_range=True):
+                  stiffness_matrices=None, fingertip_curvature=None, external_load=None, friction=None,
+                  grip_force_range=True):
     """The stability analysis of a grasp, both models (what grasp-stability --json does).
 
     Give the contacts either as `contacts` (a list of dicts in the grasp-file schema,
@@ -103,25 +103,31 @@ def analyze_grasp(contacts=None, *, reference_point=None, characteristic_length=
         positions (n, 3) m; normals (n, 3) unit, outward; principal_directions (n, 3) unit,
         tangent (d1); curvatures (n, 2) [κ1 along d1, κ2] 1/m, convex > 0;
         fingertip_curvature (n,) or one number, κ_f (1/m); stiffness (n, 3) or (3,)
-        [k_n, k_1, k_2] N/m; forces (n, 3) N, pushing (force · normal ≤ 0).
+        [k_n, k_1, k_2] N/m, or stiffness_matrices (n, 3, 3) or (3, 3) coupled fingertip
+        stiffness in the object frame (N/m); forces (n, 3) N, pushing (force · normal ≤ 0).
+    external_load: {"force": (3,) N, "point": (3,) m} a constant load (the object's weight at
+    its centre of mass); friction: μ for its load capacity (docs/grasp-format.md).
     reference_point (3,) m: the point the Hessians are about; default the origin (with a
     warning, as grasp-stability). characteristic_length: L (m) of the ranking value.
     grip_force_range: also scan the stable range of the grip force.
     Raises ValueError naming the field (a non-unit normal, a pulling force, ...).
     """
     arrays = {"positions": positions, "normals": normals, "principal_directions": principal_directions,
-              "curvatures": curvatures, "forces": forces, "stiffness": stiffness,
-              "fingertip_curvature": fingertip_curvature}
+              "curvatures": curvatures, "forces": forces, "fingertip_curvature": fingertip_curvature}
+    if stiffness is not None and stiffness_matrices is not None:
+        raise TypeError("analyze_grasp: give stiffness or stiffness_matrices, not both")
     if isinstance(contacts, Grasp):
         contacts = contacts.grasp_file()
     if isinstance(contacts, dict):
         grasp = dict(contacts)
     elif contacts is not None:
-        if any(v is not None for v in arrays.values()):
+        if any(v is not None for v in arrays.values()) or stiffness is not None or stiffness_matrices is not None:
             raise TypeError("analyze_grasp: give the contacts as `contacts` or as arrays, not both")
         grasp = {"contacts": list(contacts)}
     else:
         missing = [k for k, v in arrays.items() if v is None]
+        if stiffness is None and stiffness_matrices is None:
+            missing.append("stiffness")
         if missing:
             raise TypeError("analyze_grasp: missing contact arrays: %s" % ", ".join(missing))
         n = _np.shape(positions)[0] if _np.ndim(positions) == 2 else -1
@@ -130,10 +136,29 @@ def analyze_grasp(contacts=None, *, reference_point=None, characteristic_length=
         columns = {field: _checked(name, arrays[name], n, width) for field, name, width in _CONTACT_FIELDS}
         grasp = {"contacts": [{field: (float(columns[field][i, 0]) if width == 1 else columns[field][i].tolist())
                                for field, _, width in _CONTACT_FIELDS} for i in range(n)]}
+        if stiffness is not None:
+            k = _checked("stiffness", stiffness, n, 3)
+            for i, c in enumerate(grasp["contacts"]):
+                c["stiffness"] = k[i].tolist()
+        else:
+            K = _np.asarray(stiffness_matrices, dtype=_np.float64)
+            if K.shape == (3, 3):
+                K = _np.broadcast_to(K, (n, 3, 3))
+            if K.shape != (n, 3, 3):
+                raise ValueError("stiffness_matrices: expected shape (%d, 3, 3), got %s" % (n, K.shape))
+            if not _np.isfinite(K).all():
+                raise ValueError("stiffness_matrices: not finite")
+            for i, c in enumerate(grasp["contacts"]):
+                c["stiffness_matrix"] = K[i].tolist()
     if reference_point is not None:
         grasp["reference_point"] = _checked("reference_point", reference_point, 1, 3)[0].tolist()
     if characteristic_length is not None:
         grasp["characteristic_length"] = characteristic_length
+    if external_load is not None:
+        grasp["external_load"] = {k: _checked("external_load." + k, v, 1, 3)[0].tolist()
+                                  for k, v in dict(external_load).items()}
+    if friction is not None:
+        grasp["friction"] = float(friction)
     try:
         text = _json.dumps(grasp, allow_nan=False, default=_json_default)
     except ValueError:

@@ -11,6 +11,17 @@ def _rows(items, key):
     return np.array([item[key] for item in items], dtype=np.float64)
 
 
+def _stiffness_matrix(contact):
+    """A contact's fingertip stiffness (3, 3) N/m in the object frame: its stiffness_matrix,
+    or the seed's three springs as R diag(k) Rᵀ with R = [normal, d1, normal × d1]."""
+    if "stiffness_matrix" in contact:
+        return np.asarray(contact["stiffness_matrix"], dtype=np.float64)
+    n = np.asarray(contact["normal"], dtype=np.float64)
+    d1 = np.asarray(contact["principal_direction"], dtype=np.float64)
+    R = np.column_stack([n, d1, np.cross(n, d1)])
+    return R @ np.diag(np.asarray(contact["stiffness"], dtype=np.float64)) @ R.T
+
+
 def _pose(pose):
     """A {"rotation": 9 numbers row-major, "translation": 3} object as a 4×4 matrix."""
     if pose is None:
@@ -120,7 +131,10 @@ class Grasp:
         self.principal_directions = _rows(contacts, "principal_direction")
         self.curvatures = _rows(contacts, "curvatures")
         self.fingertip_curvatures = _rows(contacts, "fingertip_curvature")
-        self.stiffness = _rows(contacts, "stiffness")
+        # The seed's three springs (n, 3) when every contact has them (None when a hand's
+        # servos give coupled matrices), and the (n, 3, 3) matrices in any case.
+        self.stiffness = _rows(contacts, "stiffness") if all("stiffness" in c for c in contacts) else None
+        self.stiffness_matrices = np.array([_stiffness_matrix(c) for c in contacts])
         self.fingertip_centers = np.asarray(data["fingertip_centers"], dtype=np.float64)
         self.approach_directions = np.asarray(data["approach_directions"], dtype=np.float64)
         self.ranking_value = data["ranking_value"]
@@ -145,8 +159,12 @@ class Grasp:
     def grasp_file(self):
         """The grasp in the grasp-file schema (docs/grasp-format.md), as a dict:
         what analyze_grasp() and grasp-stability take."""
-        return {"contacts": self.data["contacts"], "reference_point": self.data["reference_point"],
-                "characteristic_length": self.characteristic_length}
+        grasp = {"contacts": self.data["contacts"], "reference_point": self.data["reference_point"],
+                 "characteristic_length": self.characteristic_length}
+        for key in ("external_load", "friction"):
+            if self.data.get(key) is not None:
+                grasp[key] = self.data[key]
+        return grasp
 
     def world_pose(self, X_WO):
         """The palm pose in the world (4, 4) for an object at X_WO (4, 4) in the world:

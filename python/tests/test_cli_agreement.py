@@ -88,6 +88,7 @@ def test_analyze_grasp_equals_grasp_stability(tmp_path, mustard):
         arrays = gp.analyze_grasp(positions=g.contact_positions, normals=g.normals,
                                   principal_directions=g.principal_directions, curvatures=g.curvatures,
                                   forces=g.forces, stiffness=g.stiffness,
+                                  stiffness_matrices=None if g.stiffness is not None else g.stiffness_matrices,
                                   fingertip_curvature=g.fingertip_curvatures, reference_point=g.reference_point,
                                   characteristic_length=g.characteristic_length)
         assert arrays.to_json() == cli

@@ -4,6 +4,10 @@
 
 #include <fcl/fcl.h>
 #include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <random>
 #include <tinyxml2.h>
 
 #include <cmath>
@@ -237,6 +241,73 @@ TEST(UrdfHandTest, AllegroIndexFlexionMovesTheTipAsDocumented) {
   EXPECT_LT((flexed - Eigen::Vector3d(0.095, 0.046, 0.032)).norm(), 1.5e-3);
 }
 
+// The fingertip stiffness from the joint servos (issue 13) against a finite-difference model
+// of the finger: displace the fingertip by δ, let the finger's joints settle under their
+// springs (and the links' own spring), and measure the restoring force; K = -dF/dδ. The model
+// only uses forward kinematics (its Jacobian by differences), not the closed form's Jacobian.
+TEST(UrdfHandTest, FingertipStiffnessIsTheRestoringForceOfTheSettledFinger) {
+  std::mt19937_64 rng(13);
+  for (const char* name : kHands) {
+    SCOPED_TRACE(name);
+    const HandModel model = LoadHand(name);
+    const ArticulatedHand& hand = *model.articulated;
+    ASSERT_EQ(hand.variable_stiffness.size(), hand.num_variables()) << "the bundled hand files give joint_stiffness";
+    for (int trial = 0; trial < 3; ++trial) {
+      Eigen::VectorXd x0(hand.num_variables());
+      for (int k = 0; k < hand.num_variables(); ++k)
+        x0[k] = std::uniform_real_distribution<double>(hand.variables[k].lower, hand.variables[k].upper)(rng);
+      for (std::size_t f = 0; f < hand.fingers.size(); ++f) {
+        const Finger& finger = hand.fingers[f];
+        std::vector<int> free;  // the finger's independent variables
+        for (int j : finger.joints)
+          if (hand.joints[j].variable >= 0 &&
+              std::find(free.begin(), free.end(), hand.joints[j].variable) == free.end())
+            free.push_back(hand.joints[j].variable);
+        auto tip = [&](const Eigen::VectorXd& x) {
+          std::vector<Eigen::Isometry3d> X_BL;
+          hand.LinkPoses(x, &X_BL);
+          return Eigen::Vector3d(X_BL[finger.tip_link] * finger.p_LT);
+        };
+        const Eigen::Vector3d p0 = tip(x0);
+        const double k_s = hand.structure_stiffness;
+        // The settled finger for a fingertip held at p0 + δ: min ½ Σ k (x - x0)² + ½ k_s |p0 + δ - P(x)|².
+        auto restoring_force = [&](const Eigen::Vector3d& delta) {
+          Eigen::VectorXd x = x0;
+          for (int iter = 0; iter < 100; ++iter) {
+            Eigen::MatrixXd J(3, free.size());
+            for (std::size_t c = 0; c < free.size(); ++c) {
+              Eigen::VectorXd a = x, b = x;
+              a[free[c]] += 1e-7;
+              b[free[c]] -= 1e-7;
+              J.col(c) = (tip(a) - tip(b)) / 2e-7;
+            }
+            const Eigen::Vector3d r = p0 + delta - tip(x);
+            Eigen::VectorXd gradient(free.size());
+            Eigen::MatrixXd H = k_s * J.transpose() * J;
+            for (std::size_t c = 0; c < free.size(); ++c) {
+              gradient[c] = hand.variable_stiffness[free[c]] * (x[free[c]] - x0[free[c]]) - k_s * J.col(c).dot(r);
+              H(c, c) += hand.variable_stiffness[free[c]];
+            }
+            const Eigen::VectorXd step = H.ldlt().solve(-gradient);
+            for (std::size_t c = 0; c < free.size(); ++c) x[free[c]] += step[c];
+            if (step.norm() < 1e-14) break;
+          }
+          return Eigen::Vector3d(-k_s * (p0 + delta - tip(x)));  // the structure spring pulls the tip back
+        };
+        Eigen::Matrix3d K_fd;
+        const double h = 1e-6;
+        for (int a = 0; a < 3; ++a)
+          K_fd.col(a) = -(restoring_force(h * Eigen::Vector3d::Unit(a)) - restoring_force(-h * Eigen::Vector3d::Unit(a))) / (2 * h);
+        const Eigen::Matrix3d K = hand.FingertipStiffness(static_cast<int>(f), x0, p0);
+        EXPECT_LT((K - K_fd).cwiseAbs().maxCoeff(), 1e-6 * K.cwiseAbs().maxCoeff())
+            << finger.name << "\nclosed form\n" << K << "\nfinite differences\n" << K_fd;
+        // The servos, not the links, set the stiffness where the finger can move.
+        EXPECT_LT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(K).eigenvalues()[0], 0.5 * k_s) << finger.name;
+      }
+    }
+  }
+}
+
 TEST(UrdfHandTest, BadHandFilesNameTheField) {
   const std::string dir = std::string(GRASP_SOURCE_DIR) + "/hands/allegro_right/";
   auto parse = [&](const std::string& text) { return io::ParseHandJson(text, dir + "bad.json"); };
@@ -265,6 +336,17 @@ TEST(UrdfHandTest, BadHandFilesNameTheField) {
             std::string::npos);
   EXPECT_NE(message(hand("allegro_right.urdf", "palm_link", finger)).find("2 to 5 fingers"), std::string::npos);
   EXPECT_NE(message(R"({"urdf": "allegro_right.urdf", "palm_link": "palm_link"})").find("approach_axis"),
+            std::string::npos);
+  auto with = [&](const std::string& extra) {
+    std::string text = hand("allegro_right.urdf", "palm_link", finger + "," + thumb);
+    return text.substr(0, text.size() - 1) + ", " + extra + "}";
+  };
+  EXPECT_NO_THROW(parse(with(R"("joint_stiffness": 2.0, "structure_stiffness": 5e4)")));
+  EXPECT_NE(message(with(R"("joint_stiffness": {"joint_0.0": 2})")).find("no value for joint 'joint_1.0'"),
+            std::string::npos);
+  EXPECT_NE(message(with(R"("joint_stiffness": -1)")).find("must be > 0"), std::string::npos);
+  EXPECT_NE(message(with(R"("joint_stiffness": {"joint_99": 1})")).find("joint_99"), std::string::npos);
+  EXPECT_NE(message(with(R"("joint_stiffness": 2, "structure_stiffness": 0)")).find("structure_stiffness"),
             std::string::npos);
 }
 
