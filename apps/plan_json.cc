@@ -331,7 +331,12 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
                   {"site_spacing", request.site_spacing},
                   {"max_normal_tilt_deg", request.max_normal_tilt_deg},
                   {"penetration_tolerance", request.penetration_tolerance},
-                  {"min_force_share", request.min_force_share}};
+                  {"min_force_share", request.min_force_share},
+                  {"mass", request.mass ? json(*request.mass) : json(nullptr)},
+                  {"density", request.density ? json(*request.density) : json(nullptr)},
+                  {"gravity", request.gravity ? Vec(*request.gravity) : json(nullptr)}};
+  j["load"] = result.load ? json{{"mass", result.mass}, {"force", Vec(result.load->force)}, {"point", Vec(result.load->point)}}
+                          : json(nullptr);
   j["status"] = planner::ToString(result.status);
   j["message"] = result.message;
   j["reference_point"] = Vec(result.reference_point);
@@ -358,6 +363,20 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
       o["normal_forces"] = normal_forces;
       o["normal_tilt_deg"] = g.tilt_deg;
       o["site_indices"] = g.sites;
+      // With a weight: the grasp file's fields (fed back to grasp-stability), and how much of
+      // the weight the list's forces carry (normal forces for grasps, the cones for frictional).
+      if (result.load) {
+        o["external_load"] = LoadToJson(*result.load);
+        if (hand.friction) o["friction"] = *hand.friction;
+        const auto& capacity = &list == &result.frictional_grasps ? g.analysis.load_capacity_frictional
+                                                                   : g.analysis.load_capacity_frictionless;
+        const double weight = result.load->force.norm();
+        o["holds"] = capacity ? json{{"max_weight", Finite(capacity->max_load_factor * weight)},
+                                     {"max_mass", Finite(capacity->max_load_factor * result.mass)},
+                                     {"grip_force_needed", capacity->grip_force_needed},
+                                     {"holds_the_weight", capacity->max_load_factor >= 1.0}}
+                              : json(nullptr);
+      }
       if (g.hand_posture && hand.articulated) HandPostureToJson(*hand.articulated, *g.hand_posture, &o);
       grasps.push_back(o);
     }

@@ -27,6 +27,15 @@ void AddPlanOptions(CLI::App& app, PlanOptions& o) {
                                                    "normalised), e.g. 0 1 0 for a y-up mesh")
       ->expected(3)
       ->needs(table);
+  auto* mass = app.add_option("--mass", o.mass,
+                              "the object's mass, kg: the grasp must hold its weight at the volume centroid "
+                              "(docs/stability-model.md, External load)");
+  auto* density = app.add_option("--density", o.density, "instead of --mass: density, kg/m^3, times the closed mesh's volume")
+                      ->excludes(mass);
+  app.add_option("--gravity", o.gravity,
+                 "gravity in the mesh's frame, m/s^2 (3 numbers; default 0 0 -9.81, or -9.81 x the table normal)")
+      ->expected(3);
+  (void)density;
   app.add_option("--candidates", o.candidates, "equilibrium candidates to rank (default 20000)");
   app.add_option("--top", o.top, "grasps to report per list (default 10); the first k are the same for any --top");
   app.add_option("--min-separation", o.min_separation,
@@ -96,6 +105,12 @@ planner::GraspPlanRequest MakeRequest(const PlanOptions& o) {
   request.seed = o.seed;
   request.threads = o.threads;
   request.time_limit = o.time_limit;
+  request.mass = o.mass;
+  request.density = o.density;
+  if (!o.gravity.empty()) {
+    if (!o.mass && !o.density) throw std::invalid_argument("--gravity needs --mass or --density");
+    request.gravity = Eigen::Vector3d(o.gravity[0], o.gravity[1], o.gravity[2]);
+  }
   planner::ValidateRequest(request);
   return request;
 }

@@ -21,6 +21,8 @@ struct PlanOptions {
   std::optional<double> tip_radius, force, friction, table_z, link_radius, link_length, span, min_separation;
   std::vector<double> stiffness;
   std::vector<double> table_normal;  ///< with --table: its up direction (3 numbers; default 0 0 1).
+  std::optional<double> mass, density;  ///< the object's weight: kg, or kg/m³ × the mesh's volume.
+  std::vector<double> gravity;          ///< m/s², in the mesh's frame (3 numbers).
   int candidates{planner::GraspPlanRequest{}.max_candidates};
   int top{planner::GraspPlanRequest{}.top_k};
   std::uint64_t seed{planner::GraspPlanRequest{}.seed};

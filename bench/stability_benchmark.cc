@@ -54,6 +54,32 @@ void BM_FrictionlessRankingValue(benchmark::State& state) {
 }
 BENCHMARK(BM_FrictionlessRankingValue)->Arg(3)->Arg(5);
 
+/// A grasp of n contacts whose springs are coupled (K from a random finger Jacobian), and
+/// the weight of the object on it (one contact of an (n + 1)-contact grasp made the load).
+std::pair<std::vector<Contact>, grasp::stability::ExternalLoad> CoupledLoadedGrasp(int n) {
+  std::mt19937_64 rng(2000 + n);
+  grasp::stability::testing::RandomGraspOptions o;
+  o.contacts = n + 1;
+  o.coupling = grasp::stability::testing::Coupling::kJacobian;
+  auto contacts = grasp::stability::testing::RandomEquilibriumGrasp(rng, o);
+  const grasp::stability::ExternalLoad load{contacts.back().f_C, contacts.back().p_OC};
+  contacts.pop_back();
+  return {contacts, load};
+}
+
+// The ranking value with coupled fingertip stiffness K_C (2×2 sliding blocks) and the load
+// term: what the planner evaluates for a URDF hand with --mass (issue 13).
+void BM_FrictionlessRankingValueCoupledWithLoad(benchmark::State& state) {
+  const auto [contacts, load] = CoupledLoadedGrasp(static_cast<int>(state.range(0)));
+  const Eigen::Vector3d p_ref = Eigen::Vector3d::Zero();
+  const double L = grasp::stability::CalcCharacteristicLength(contacts, p_ref);
+  for (auto _ : state) {
+    const Matrix6d H = grasp::stability::CalcFrictionlessStiffness(contacts, p_ref, load);
+    benchmark::DoNotOptimize(grasp::stability::CalcRankingValue(H, L, std::nullopt));
+  }
+}
+BENCHMARK(BM_FrictionlessRankingValueCoupledWithLoad)->Arg(3)->Arg(5);
+
 // H^s with the full eigen-analysis (eigenvectors, weakest mode, definiteness).
 void BM_FrictionlessModes(benchmark::State& state) {
   const auto contacts = Grasp(static_cast<int>(state.range(0)));

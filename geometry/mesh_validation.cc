@@ -1,5 +1,7 @@
 #include "geometry/mesh_validation.h"
 
+#include <map>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -41,6 +43,48 @@ int Find(std::vector<int>& parent, int x) {
 void FlipFace(TriangleMesh* mesh, Eigen::Index f) { std::swap(mesh->F(f, 1), mesh->F(f, 2)); }
 
 }  // namespace
+
+std::optional<TriangleMesh> CloseHolesForMass(const TriangleMesh& mesh, int* holes) {
+  // Directed edges a → b of the faces; a boundary edge is one whose reverse is missing.
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(3 * static_cast<std::size_t>(mesh.num_faces()));
+  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) edges.emplace_back(mesh.F(f, k), mesh.F(f, (k + 1) % 3));
+  std::vector<std::pair<int, int>> sorted = edges;
+  std::sort(sorted.begin(), sorted.end());
+  std::map<int, int> next;  // boundary: a → b
+  for (const auto& [a, b] : edges) {
+    if (std::binary_search(sorted.begin(), sorted.end(), std::make_pair(b, a))) continue;
+    if (!next.emplace(a, b).second) return std::nullopt;  // a pinched boundary vertex
+  }
+  TriangleMesh patch;
+  std::vector<Eigen::Vector3d> V;
+  std::vector<Eigen::Vector3i> F;
+  int loops = 0;
+  while (!next.empty()) {
+    std::vector<int> loop;
+    for (int v = next.begin()->first;;) {
+      loop.push_back(v);
+      const auto it = next.find(v);
+      if (it == next.end()) return std::nullopt;  // an open chain: not a loop
+      v = it->second;
+      next.erase(it);
+      if (v == loop.front()) break;
+    }
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int v : loop) centre += mesh.V.row(v).transpose() / static_cast<double>(loop.size());
+    const int c = static_cast<int>(mesh.num_vertices() + V.size());
+    V.push_back(centre);
+    for (std::size_t i = 0; i < loop.size(); ++i) F.emplace_back(c, loop[(i + 1) % loop.size()], loop[i]);
+    ++loops;
+  }
+  if (holes) *holes = loops;
+  patch.V.resize(static_cast<Eigen::Index>(V.size()), 3);
+  for (std::size_t i = 0; i < V.size(); ++i) patch.V.row(static_cast<Eigen::Index>(i)) = V[i].transpose();
+  patch.F.resize(static_cast<Eigen::Index>(F.size()), 3);
+  for (std::size_t i = 0; i < F.size(); ++i) patch.F.row(static_cast<Eigen::Index>(i)) = F[i].transpose();
+  return patch;
+}
 
 MassProperties CalcMassProperties(const TriangleMesh& mesh) {
   // Shift to the box centre first: the moments then lose no digits to a far origin.
@@ -173,6 +217,21 @@ MeshReport OrientAndValidate(TriangleMesh* mesh) {
                            "undefined, the centroid is the area-weighted surface centroid");
   }
 
+  if (r.boundary_edges > 0 && r.non_manifold_edges == 0 && r.orientable) {
+    int holes = 0;
+    if (const std::optional<TriangleMesh> patch = CloseHolesForMass(*mesh, &holes); patch && holes > 0) {
+      TriangleMesh closed;
+      closed.V.resize(mesh->num_vertices() + patch->num_vertices(), 3);
+      closed.V << mesh->V, patch->V;
+      closed.F.resize(mesh->num_faces() + patch->num_faces(), 3);
+      closed.F << mesh->F, patch->F;
+      const MassProperties m = CalcMassProperties(closed);
+      if (m.volume > 0) {
+        r.mass_holes_closed = m;
+        r.holes = holes;
+      }
+    }
+  }
   if (r.boundary_edges > 0) {
     r.warnings.push_back("open mesh: " + std::to_string(r.boundary_edges) +
                          " boundary edges; volume and inertia are undefined, the centroid is "

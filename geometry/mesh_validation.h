@@ -34,6 +34,12 @@ struct MeshReport {
   double surface_area{0};     ///< m².
   Eigen::AlignedBox3d bounds;  ///< bounding box (m).
   std::optional<MassProperties> mass;  ///< when watertight.
+  /// For an open mesh whose boundary is simple loops (each boundary vertex on one loop): the
+  /// mass properties with every hole closed by a fan about its loop's centroid
+  /// (CloseHolesForMass()); `holes` says how many. A scan's few small holes (the bunny's base)
+  /// barely change them; they stand for the object's weight and centre of mass.
+  std::optional<MassProperties> mass_holes_closed;
+  int holes{0};
   /// The volume centroid when watertight, else the area-weighted surface centroid.
   Eigen::Vector3d centroid{Eigen::Vector3d::Zero()};
   bool centroid_is_volumetric{false};
@@ -45,6 +51,12 @@ struct MeshReport {
 /// Components are oriented independently, so a hollow shell's inner wall is turned outward
 /// too: such objects need their shells split by the caller.
 MeshReport OrientAndValidate(TriangleMesh* mesh);
+
+/// The triangles that close every hole of an outward-wound mesh: per boundary loop, a fan
+/// from the loop's vertex centroid, wound against the loop (so the closed surface stays
+/// outward). std::nullopt when a boundary vertex starts two loops (a pinched boundary), and
+/// an empty mesh when there is no hole. The fan's vertices are appended after the mesh's.
+std::optional<TriangleMesh> CloseHolesForMass(const TriangleMesh& mesh, int* holes = nullptr);
 
 /// Volume, centroid and inertia of a closed, outward-wound mesh (exact for the polyhedron:
 /// the sum over the signed tetrahedra of each face with a common apex).

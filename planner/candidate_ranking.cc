@@ -7,12 +7,14 @@
 
 namespace grasp::planner::internal {
 
+using stability::Matrix6d;
+
 RankValue Rank(const std::vector<stability::Contact>& contacts, const PlacementContext& ctx, StiffnessModel model) {
   RankValue r;
   if (model == StiffnessModel::kFrictional) {
     const std::optional<stability::Vector6d> spin = stability::FindSpinMode(contacts, ctx.p_ref, ctx.L);
     const stability::RankingValue v =
-        stability::CalcRankingValue(stability::CalcRollingStiffness(contacts, ctx.p_ref), ctx.L, spin);
+        stability::CalcRankingValue(stability::CalcRollingStiffness(contacts, ctx.p_ref, ctx.load), ctx.L, spin);
     r.value = v.value;
     r.stable = v.positive_definite;
     return r;
@@ -20,7 +22,9 @@ RankValue Rank(const std::vector<stability::Contact>& contacts, const PlacementC
   const stability::ForceScaledStiffness Hs = stability::MakeFrictionlessStiffness(contacts, ctx.p_ref);
   if (!Hs.SlipConditionHolds(1.0)) return r;
   const std::optional<stability::Vector6d> spin = stability::FindSpinMode(contacts, ctx.p_ref, ctx.L);
-  const stability::RankingValue v = stability::CalcRankingValue(Hs.At(1.0), ctx.L, spin);
+  Matrix6d H = Hs.At(1.0);
+  if (ctx.load) H += stability::CalcLoadStiffness(*ctx.load, ctx.p_ref);  // the weight's own term
+  const stability::RankingValue v = stability::CalcRankingValue(H, ctx.L, spin);
   r.value = v.value;
   r.stable = v.positive_definite;
   return r;

@@ -13,9 +13,15 @@ namespace grasp::planner {
 std::optional<BalancedForces> BalanceForces(const std::vector<Eigen::Vector3d>& p_OC,
                                             const std::vector<Eigen::Vector3d>& nhat_C,
                                             const Eigen::Vector3d& p_ref, double L, double grip_force,
-                                            double min_share) {
+                                            double min_share, const std::optional<Eigen::Matrix<double, 6, 1>>& load,
+                                            BalanceFailure* why) {
+  auto fail = [&](BalanceFailure reason) -> std::optional<BalancedForces> {
+    if (why) *why = reason;
+    return std::nullopt;
+  };
+  if (why) *why = BalanceFailure::kNone;
   const int n = static_cast<int>(p_OC.size());
-  if (n < 2 || n > kMaxBalancedContacts) return std::nullopt;
+  if (n < 2 || n > kMaxBalancedContacts) return fail(BalanceFailure::kNoPositiveDistribution);
   // Sizes bounded by kMaxBalancedContacts, so nothing here touches the heap.
   using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBalancedContacts, kMaxBalancedContacts>;
   using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBalancedContacts, 1>;
@@ -29,8 +35,17 @@ std::optional<BalancedForces> BalanceForces(const std::vector<Eigen::Vector3d>& 
   regularised.noalias() += G.transpose() * G;
   const double rho = 0.01 * regularised.trace() / n;
   regularised.diagonal().array() += rho;
-  const Vector phi = regularised.ldlt().solve(Vector::Constant(n, rho * grip_force));
-  if (!phi.allFinite() || phi.minCoeff() <= 0) return std::nullopt;
+  Vector rhs = Vector::Constant(n, rho * grip_force);
+  // The pressing forces -φ_i n_i carry the load: their wrench Σ φ_i [n_i; c_i × n_i] equals
+  // [F; d × F] (the columns of G are that wrench per unit φ, moments / L).
+  Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
+  if (load) {
+    w << load->head<3>(), load->tail<3>() / L;
+    rhs.noalias() += G.transpose() * w;
+  }
+  const Vector phi = regularised.ldlt().solve(rhs);
+  if (!phi.allFinite()) return fail(BalanceFailure::kNotFinite);
+  if (phi.minCoeff() <= 0) return fail(BalanceFailure::kNoPositiveDistribution);
 
   // Step 2: project f = -φ n onto {A f = 0}, A = [I ... I; [c_1×] ... [c_n×]] (6 × 3n),
   // c_i = (p_i - p_ref) / L:  f ← f - Aᵀ (A Aᵀ)⁺ A f, with A Aᵀ and Aᵀ y in closed form.
@@ -38,6 +53,10 @@ std::optional<BalancedForces> BalanceForces(const std::vector<Eigen::Vector3d>& 
   Eigen::Vector3d c_sum = Eigen::Vector3d::Zero();
   Eigen::Matrix<double, 6, 1> Af = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 6> AAt = Eigen::Matrix<double, 6, 6>::Zero();
+  if (load) {  // the residual to remove is A f + [F; d × F / L]
+    Af.head<3>() = load->head<3>();
+    Af.tail<3>() = load->tail<3>() / L;
+  }
   for (int i = 0; i < n; ++i) {
     c[i] = (p_OC[i] - p_ref) / L;
     f[i] = -phi[i] * nhat_C[i];
@@ -58,7 +77,7 @@ std::optional<BalancedForces> BalanceForces(const std::vector<Eigen::Vector3d>& 
     y = ldlt.solve(Af);
   } else {
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(AAt);
-    if (eig.info() != Eigen::Success) return std::nullopt;
+    if (eig.info() != Eigen::Success) return fail(BalanceFailure::kNotFinite);
     const Eigen::Matrix<double, 6, 1> lambda = eig.eigenvalues();
     const double cutoff = 1e-12 * lambda.cwiseAbs().maxCoeff();
     y = eig.eigenvectors().transpose() * Af;
@@ -73,13 +92,15 @@ std::optional<BalancedForces> BalanceForces(const std::vector<Eigen::Vector3d>& 
   // The grip force is the mean normal force: the mean of the parts along the normals.
   double total = 0;
   for (int i = 0; i < n; ++i) total += -f[i].dot(nhat_C[i]);
-  if (!std::isfinite(total) || total <= 0) return std::nullopt;
-  const double scale = n * grip_force / total;
+  if (!std::isfinite(total)) return fail(BalanceFailure::kNotFinite);
+  if (total <= 0) return fail(BalanceFailure::kPulls);
+  const double scale = load ? 1.0 : n * grip_force / total;
   for (int i = 0; i < n; ++i) {
     out.f_C[i] = scale * f[i];
     // The share is of the normal force: a force mostly tangential holds by friction only.
     const double pressing = -out.f_C[i].dot(nhat_C[i]);
-    if (pressing < min_share * grip_force) return std::nullopt;
+    if (pressing <= 0) return fail(BalanceFailure::kPulls);
+    if (pressing < min_share * grip_force) return fail(BalanceFailure::kBelowShare);
     out.tilt[i] = std::atan2(out.f_C[i].cross(nhat_C[i]).norm(), pressing);
     out.max_tilt = std::max(out.max_tilt, out.tilt[i]);
   }

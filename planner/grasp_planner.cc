@@ -73,6 +73,14 @@ void ValidateRequest(const GraspPlanRequest& r) {
     fail("penetration_tolerance", r.penetration_tolerance, "must be ≥ 0 m");
   if (!(r.min_force_share > 0 && r.min_force_share <= 1))
     fail("min_force_share", r.min_force_share, "must be in (0, 1]");
+  if (r.mass && r.density) throw std::invalid_argument("request.mass and request.density: give at most one");
+  if (r.mass && !(*r.mass > 0 && std::isfinite(*r.mass))) fail("mass", *r.mass, "must be > 0 kg");
+  if (r.density && !(*r.density > 0 && std::isfinite(*r.density))) fail("density", *r.density, "must be > 0 kg/m^3");
+  if (r.gravity && !(r.gravity->allFinite() && r.gravity->norm() > 0)) {
+    std::ostringstream out;
+    out << "request.gravity = [" << r.gravity->transpose() << "]: must be finite and non-zero (m/s^2)";
+    throw std::invalid_argument(out.str());
+  }
 }
 
 namespace {
@@ -239,11 +247,38 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
     result.characteristic_length = stability::CalcCharacteristicLength(usable, result.reference_point);
   }
 
+  // The weight, at the centre of mass (the volume centroid), along gravity.
+  if (request.mass || request.density) {
+    // The weight acts at the centre of mass: the volume centroid, or for a mesh with a few
+    // holes that of the mesh with its holes closed.
+    const geometry::MeshReport& report = object.report();
+    const std::optional<geometry::MassProperties>& mass = report.mass ? report.mass : report.mass_holes_closed;
+    if (request.density && !mass) {
+      result.status = GraspPlanStatus::kInvalidMesh;
+      result.message = "request.density needs a closed mesh (its volume); give the mass instead";
+      return finish();
+    }
+    Eigen::Vector3d centre_of_mass = result.reference_point;
+    if (!report.mass && report.mass_holes_closed) {
+      centre_of_mass = report.mass_holes_closed->centroid;
+      result.warnings.push_back("the mesh has " + std::to_string(report.holes) +
+                                " holes: its volume and centre of mass are those with each hole closed by a fan");
+    } else if (!report.mass) {
+      result.warnings.push_back("the mesh is open: its weight is taken to act at the surface centroid");
+    }
+    result.mass = request.mass ? *request.mass : *request.density * mass->volume;
+    const Eigen::Vector3d g = request.gravity ? *request.gravity
+                              : hand.table      ? Eigen::Vector3d(-9.81 * hand.table->nhat)
+                                                : Eigen::Vector3d(0, 0, -9.81);
+    result.load = stability::ExternalLoad{result.mass * g, centre_of_mass};
+  }
+
   // Stage: propose contact sets.
   stage(PlanStage::kGenerate);
   t0 = Clock::now();
   const internal::PlacementContext ctx{sites,        hand,   result.reference_point, result.characteristic_length,
-                                       max_tilt,     MaxOffset(spacing), hand.friction, request.min_force_share};
+                                       max_tilt,     MaxOffset(spacing), hand.friction, request.min_force_share,
+                                       result.load};
   const internal::Proposals proposals =
       internal::ProposeCandidates(ctx, {spacing, max_tilt, request.max_candidates, request.seed}, deadline);
   stats.seconds.emplace_back(ToString(PlanStage::kGenerate), SecondsSince(t0));
@@ -255,6 +290,8 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
   selection.min_separation = request.min_separation ? *request.min_separation : hand.tip_radius;
   selection.penetration_tolerance = request.penetration_tolerance;
   selection.analysis.characteristic_length = result.characteristic_length;
+  selection.analysis.load = result.load;
+  selection.analysis.friction = hand.friction;
   auto rank_and_select = [&](internal::StiffnessModel model, const std::vector<ContactSet>& candidates,
                              PlanStage rank_stage, PlanStage analyse_stage, long* ranked, long* stable,
                              std::vector<std::pair<std::string, long>>* rejected) {

@@ -61,6 +61,16 @@ struct GraspPlanRequest {
   double penetration_tolerance{2e-4};
   /// Each finger's normal force is at least this fraction of the grip force, in (0, 1].
   double min_force_share{0.1};
+  /// The object's weight, which the grasp must hold (docs/stability-model.md, "External
+  /// load"): its mass (kg, > 0), or its density (kg/m³, > 0) times the closed mesh's volume;
+  /// at most one. It acts at the volume centroid (the reference point) along `gravity`. Then the
+  /// forces balance it (candidates that cannot are rejected by reason: load_needs_friction,
+  /// load_needs_pull, load_below_min_force_share, load_outside_friction_cones), the Hessians
+  /// that rank include its term, and each grasp reports its load capacity.
+  std::optional<double> mass;
+  std::optional<double> density;
+  /// Gravity (m/s², in O); default -9.81 × the table's normal with a table, else (0, 0, -9.81).
+  std::optional<Eigen::Vector3d> gravity;
   /// Called from the calling thread as each stage starts, e.g. to show progress; may be
   /// empty.
   std::function<void(PlanStage stage)> on_stage;
@@ -186,6 +196,10 @@ struct GraspPlanResult {
   /// volume centroid of a closed mesh, the area centroid of an open one.
   Eigen::Vector3d reference_point{Eigen::Vector3d::Zero()};
   double characteristic_length{0};  ///< L (m), one for all grasps.
+  /// The weight every grasp holds (GraspPlanRequest::mass or density): F = m g at the
+  /// reference point (N, m, in O); none without a mass.
+  std::optional<stability::ExternalLoad> load;
+  double mass{0};  ///< kg, when `load` is set.
   GraspPlanStats stats;
   bool is_success() const { return status == GraspPlanStatus::kSuccess; }
   /// The grasp a reference names. @pre the reference is of this result.

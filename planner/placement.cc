@@ -26,7 +26,22 @@ std::optional<CandidateRejection> FitFingers(const Placement& placement, const H
   return std::nullopt;
 }
 
+std::optional<stability::Vector6d> PlacementContext::LoadWrench() const {
+  if (!load) return std::nullopt;
+  return stability::LoadWrench(*load, p_ref);
+}
+
 namespace {
+
+/// The rejection for forces that cannot carry the load (with a load only; without one every
+/// failure to balance is kNoEquilibrium, as before loads existed).
+CandidateRejection LoadRejection(BalanceFailure why) {
+  switch (why) {
+    case BalanceFailure::kPulls: return CandidateRejection::kLoadNeedsPull;
+    case BalanceFailure::kBelowShare: return CandidateRejection::kLoadBelowMinShare;
+    default: return CandidateRejection::kNoEquilibrium;
+  }
+}
 
 /// The link axis of contact i: along its normal, or, where its site's link is tilted from
 /// the site's normal, that link turned as the normal turned from the site to the contact
@@ -58,9 +73,12 @@ std::optional<CandidateRejection> Place(const std::vector<SurfacePatch>& patches
     n[i] = refined ? refined->nhat_C[i] : patches[i].nhat_C;
     if (query) p[i] = query->Project(p[i]).p_OS;
   }
+  BalanceFailure why = BalanceFailure::kNone;
   const std::optional<BalancedForces> balanced =
-      BalanceForces(p, n, ctx.p_ref, ctx.L, ctx.hand.grip_force, ctx.min_force_share);
-  if (!balanced || balanced->max_tilt > ctx.max_tilt) return CandidateRejection::kNoEquilibrium;
+      BalanceForces(p, n, ctx.p_ref, ctx.L, ctx.hand.grip_force, ctx.min_force_share, ctx.LoadWrench(), &why);
+  if (!balanced) return ctx.load ? LoadRejection(why) : CandidateRejection::kNoEquilibrium;
+  if (balanced->max_tilt > ctx.max_tilt)
+    return ctx.load ? CandidateRejection::kLoadNeedsFriction : CandidateRejection::kNoEquilibrium;
   Resize(n_contacts, out);
   out->tilt = balanced->tilt;
   const double kappa_f = ctx.hand.fingertip_curvature();
@@ -68,11 +86,12 @@ std::optional<CandidateRejection> Place(const std::vector<SurfacePatch>& patches
   // to make their mean the grip force.
   double mean_size = 0;
   for (const Eigen::Vector3d& f : balanced->f_C) mean_size += f.norm() / n_contacts;
+  const double scale = ctx.load ? 1.0 : ctx.hand.grip_force / mean_size;  // a load fixes the forces' size
   for (int i = 0; i < n_contacts; ++i) {
     const SurfacePatch& patch = patches[i];
     stability::Contact& c = out->contacts[i];
     c.p_OC = p[i];
-    c.f_C = (ctx.hand.grip_force / mean_size) * balanced->f_C[i];
+    c.f_C = scale * balanced->f_C[i];
     c.nhat_C = -c.f_C.normalized();  // the normal the balanced force presses along
     c.d1_C = (patch.d1_C - patch.d1_C.dot(c.nhat_C) * c.nhat_C).normalized();
     c.kappa1 = patch.kappa1;
@@ -93,10 +112,12 @@ std::optional<CandidateRejection> PlaceInCones(const std::vector<SurfacePatch>& 
     p[i] = patches[i].p_OC;
     n[i] = patches[i].nhat_C;
   }
+  BalanceFailure why = BalanceFailure::kNone;
   const std::optional<BalancedForces> balanced =
-      BalanceForces(p, n, ctx.p_ref, ctx.L, ctx.hand.grip_force, ctx.min_force_share);
-  if (!balanced) return CandidateRejection::kNoEquilibrium;
-  if (std::tan(balanced->max_tilt) > *ctx.mu) return CandidateRejection::kOutsideFrictionCones;
+      BalanceForces(p, n, ctx.p_ref, ctx.L, ctx.hand.grip_force, ctx.min_force_share, ctx.LoadWrench(), &why);
+  if (!balanced) return ctx.load ? LoadRejection(why) : CandidateRejection::kNoEquilibrium;
+  if (std::tan(balanced->max_tilt) > *ctx.mu)
+    return ctx.load ? CandidateRejection::kLoadOutsideCones : CandidateRejection::kOutsideFrictionCones;
   Resize(n_contacts, out);
   out->tilt = balanced->tilt;
   for (int i = 0; i < n_contacts; ++i) {

@@ -31,6 +31,10 @@ struct PlacementContext {
   double max_offset;      ///< m: how far refinement may slide a contact from its site.
   std::optional<double> mu;  ///< friction coefficient, for frictional candidates.
   double min_force_share;    ///< see GraspPlanRequest.
+  /// The object's weight (GraspPlanRequest::mass), which the forces must carry; none by default.
+  std::optional<stability::ExternalLoad> load{};
+  /// Its wrench about p_ref, [F; (point - p_ref) × F] (N; N·m), when there is a load.
+  std::optional<stability::Vector6d> LoadWrench() const;
 };
 
 /// A balanced contact set turned into the stability module's contacts, with the hand on it.

@@ -24,6 +24,10 @@ const char* ToString(CandidateRejection reason) {
     case CandidateRejection::kHandEffortLimit: return "hand_effort_limit";
     case CandidateRejection::kHandPregraspBlocked: return "hand_pregrasp_blocked";
     case CandidateRejection::kNearDuplicate: return "near_duplicate";
+    case CandidateRejection::kLoadNeedsFriction: return "load_needs_friction";
+    case CandidateRejection::kLoadNeedsPull: return "load_needs_pull";
+    case CandidateRejection::kLoadBelowMinShare: return "load_below_min_force_share";
+    case CandidateRejection::kLoadOutsideCones: return "load_outside_friction_cones";
   }
   return "unknown";
 }

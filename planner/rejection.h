@@ -35,8 +35,13 @@ enum class CandidateRejection {
   kHandEffortLimit,      ///< reached, but a joint needs more than its effort limit to hold the forces.
   kHandPregraspBlocked,  ///< reached, but the pre-grasp or the approach from it collides.
   kNearDuplicate,  ///< every contact within min_separation of a better reported grasp's (best matching).
+  // With an external load (GraspPlanRequest::mass or density), in the rank and analyse stages:
+  kLoadNeedsFriction,  ///< frictionless list: normal forces cannot carry the load within the normal tilt.
+  kLoadNeedsPull,      ///< a finger would have to pull to carry the load.
+  kLoadBelowMinShare,  ///< carrying the load leaves a finger below min_force_share of the grip force.
+  kLoadOutsideCones,   ///< frictional list: the forces that carry the load leave the friction cones.
 };
-inline constexpr int kCandidateRejectionCount = 20;
+inline constexpr int kCandidateRejectionCount = 24;
 
 /// "no_equilibrium_within_tilt", "outside_friction_cones", "hand_span_exceeded",
 /// "fingertips_too_close", "fingers_collide", "final_no_equilibrium_on_mesh",
@@ -44,7 +49,8 @@ inline constexpr int kCandidateRejectionCount = 20;
 /// "final_fingertip_penetrates", "final_link_hits_object", "final_below_table",
 /// "final_outside_friction_cones", "final_contacts_invalid_for_the_model",
 /// "hand_unreachable", "hand_self_collision", "hand_below_table", "hand_hits_object",
-/// "hand_effort_limit", "hand_pregrasp_blocked", "near_duplicate".
+/// "hand_effort_limit", "hand_pregrasp_blocked", "near_duplicate", "load_needs_friction",
+/// "load_needs_pull", "load_below_min_force_share", "load_outside_friction_cones".
 const char* ToString(CandidateRejection reason);
 
 /// Counts indexed by CandidateRejection.

@@ -111,6 +111,36 @@ if [ "$(run "$tmp/mm.obj" --units mm --friction 0.5 --table -0.0032 --top 2 --ca
 else
   fail "export scene in mm: $(cat "$tmp/err")"
 fi
+# The object's weight (issue 13): the plan says what it carried, each frictional grasp holds
+# it, and a grasp fed back with its external_load and friction is in equilibrium with it.
+if [ "$(run "$mesh" --friction 0.5 --mass 0.3 --top 2 --candidates 2000 -o "$tmp/load.json")" -eq 0 ] \
+   && jq -e '(.load.mass == 0.3) and (.load.force[2] + 0.3 * 9.81 | fabs < 1e-12) and .request.mass == 0.3
+             and (.frictional_grasps | length) == 2
+             and ([.frictional_grasps[] | .holds.holds_the_weight and .holds.max_mass >= 0.3] | all)
+             and ([.frictional_grasps[] | .equilibrium_residual.in_equilibrium] | all)' "$tmp/load.json" >/dev/null; then
+  jq '.frictional_grasps[0] | {reference_point, characteristic_length, contacts, external_load, friction}' "$tmp/load.json" >"$tmp/gl.json"
+  if "$stability" --json "$tmp/gl.json" >"$tmp/sl.json" 2>"$tmp/err" \
+     && jq -e --slurpfile s "$tmp/sl.json" '.frictional_grasps[0].frictional.hessian == $s[0].frictional.hessian
+        and $s[0].equilibrium_residual.in_equilibrium and $s[0].load_capacity.frictional.max_load_factor >= 1' \
+        "$tmp/load.json" >/dev/null; then
+    ok
+  else
+    fail "loaded grasp fed back: $(cat "$tmp/err")"
+  fi
+else
+  fail "mass: $(cat "$tmp/err") $(jq -c '{load, s: .stats.frictional_candidates_rejected}' "$tmp/load.json" 2>/dev/null)"
+fi
+for bad in "--mass -1|request.mass = -1" "--mass 1 --density 500|excludes" "--gravity 0 0 -9.81|--gravity needs --mass" \
+           "--mass 1 --gravity 0 0 0|request.gravity"; do
+  # shellcheck disable=SC2086
+  if [ "$(run "$mesh" ${bad%%|*} -o "$tmp/bad-load.json")" -eq 2 ] && grep -q -- "${bad#*|}" "$tmp/err" \
+     && [ ! -e "$tmp/bad-load.json" ] && [ ! -s "$tmp/out" ]; then
+    ok
+  else
+    fail "bad load flags ${bad%%|*}: $(cat "$tmp/err")"
+  fi
+done
+
 # --report: the HTML page, self-contained (its browser test is tests/apps/report_browser_test.sh).
 if [ "$(run "$mesh" --top 2 --candidates 2000 --friction 0.5 --report "$tmp/plan.html")" -eq 0 ] \
    && grep -q '<script type="application/json" id="grasp-report-data">{"mesh":{"indices":"' "$tmp/plan.html" \

@@ -93,5 +93,43 @@ TEST(ForceBalanceTest, NoPositiveDistributionIsNoBalance) {
   EXPECT_FALSE(BalanceForces(p, n, Vector3d::Zero(), 0.03, 5.0, 0.1).has_value());
 }
 
+// With a load the forces carry it exactly: Σ f + F = 0 and Σ c × f + d × F = 0 to rounding.
+// A pinch from the sides holds a weight only by tangential forces (friction): the tilt is
+// atan(W / 2 / g); a weight pushed up from below by a third finger is carried by pressing.
+TEST(ForceBalanceTest, ALoadIsCarriedExactly) {
+  const Vector3d p_ref = Vector3d::Zero();
+  const Vector3d F(0, 0, -4.0), point(0, 0, -0.01);
+  Eigen::Matrix<double, 6, 1> load;
+  load << F, (point - p_ref).cross(F);
+  const std::vector<Vector3d> p{{0.03, 0, 0}, {-0.03, 0, 0}}, n{{1, 0, 0}, {-1, 0, 0}};
+  BalanceFailure why = BalanceFailure::kNotFinite;
+  const auto pinch = BalanceForces(p, n, p_ref, 0.03, 5.0, 0.1, load, &why);
+  ASSERT_TRUE(pinch.has_value());
+  EXPECT_EQ(why, BalanceFailure::kNone);
+  Wrench w = Net(p, pinch->f_C, p_ref);
+  EXPECT_LT((w.force + F).norm(), 1e-12);
+  EXPECT_LT((w.moment + (point - p_ref).cross(F)).norm(), 1e-12);
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(std::tan(pinch->tilt[i]), 2.0 / 5.0, 1e-9);  // W/2 over the grip
+  // Three fingers, one below: its press carries the weight, the tilt stays small.
+  const std::vector<Vector3d> p3{{0.03, 0, 0}, {-0.03, 0, 0}, {0, 0, -0.03}}, n3{{1, 0, 0}, {-1, 0, 0}, {0, 0, -1}};
+  Eigen::Matrix<double, 6, 1> centred;
+  centred << F, Vector3d::Zero();
+  const auto below = BalanceForces(p3, n3, p_ref, 0.03, 5.0, 0.1, centred, &why);
+  ASSERT_TRUE(below.has_value());
+  w = Net(p3, below->f_C, p_ref);
+  EXPECT_LT((w.force + F).norm(), 1e-12);
+  EXPECT_LT(below->max_tilt, 0.01);  // step 1 nearly balances (regularised), step 2 the rest
+  EXPECT_GT(-below->f_C[2].dot(n3[2]), 4.0);  // the lower finger presses with at least the weight
+  // The same weight pulling the object up, away from the lower finger: it would have to pull.
+  Eigen::Matrix<double, 6, 1> lift;
+  lift << -20 * F, Vector3d::Zero();
+  EXPECT_FALSE(BalanceForces(p3, n3, p_ref, 0.03, 5.0, 0.1, lift, &why).has_value());
+  EXPECT_TRUE(why == BalanceFailure::kPulls || why == BalanceFailure::kNoPositiveDistribution);
+  // A light weight leaves the lower finger pressing with it alone, below half the grip force.
+  lift << F / 4.0, Vector3d::Zero();
+  EXPECT_FALSE(BalanceForces(p3, n3, p_ref, 0.03, 5.0, 0.5, lift, &why).has_value());
+  EXPECT_EQ(why, BalanceFailure::kBelowShare);
+}
+
 }  // namespace
 }  // namespace grasp::planner

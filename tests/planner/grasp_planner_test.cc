@@ -17,6 +17,8 @@
 #include "planner/contact_sites.h"
 #include "planner/grasp_selection.h"
 #include "stability/grasp_quality.h"
+#include "stability/grasp_stiffness.h"
+#include "stability/modal_analysis.h"
 #include "tests/geometry/analytic_meshes.h"
 
 namespace grasp::planner {
@@ -248,6 +250,82 @@ TEST(GraspPlannerTest, WithFrictionAlsoFindsGraspsInsideTheFrictionCones) {
               stability::CalcFerrariCanny(g.contacts, result.reference_point, 0.5, result.characteristic_length).epsilon);
   }
   for (const PlannedGrasp& g : result.grasps) EXPECT_TRUE(g.ferrari_canny.has_value());
+}
+
+// With the object's weight (issue 13): the forces of every reported grasp carry it exactly,
+// the frictional ones inside their cones, and the ranking value includes the load's term.
+TEST(GraspPlannerTest, WithAMassEveryGraspCarriesItsWeight) {
+  const TriangleMesh mesh = Ellipsoid();
+  HandModel hand;
+  hand.friction = 0.5;
+  GraspPlanRequest request;
+  request.top_k = 5;
+  request.density = 1000;
+  const GraspPlanResult result = PlanGrasps(mesh, hand, request);
+  ASSERT_TRUE(result.load.has_value()) << result.message;
+  geometry::TriangleMesh oriented = mesh;
+  const geometry::MeshReport report = geometry::OrientAndValidate(&oriented);
+  ASSERT_TRUE(report.mass.has_value());
+  EXPECT_NEAR(result.mass, 1000 * report.mass->volume, 1e-12);
+  EXPECT_TRUE(result.load->force.isApprox(result.mass * Vector3d(0, 0, -9.81), 1e-12));
+  EXPECT_TRUE(result.load->point.isApprox(result.reference_point, 1e-12));
+  ASSERT_FALSE(result.frictional_grasps.empty());
+  for (const auto* list : {&result.grasps, &result.frictional_grasps}) {
+    const bool frictional = list == &result.frictional_grasps;
+    for (const PlannedGrasp& g : *list) {
+      Vector3d force = result.load->force, moment = (result.load->point - result.reference_point).cross(result.load->force);
+      double size = result.load->force.norm();
+      for (const stability::Contact& c : g.contacts) {
+        force += c.f_C;
+        moment += (c.p_OC - result.reference_point).cross(c.f_C);
+        size += c.f_C.norm();
+        if (frictional) {
+          EXPECT_LE(stability::TangentialForce(c), 0.5 * stability::NormalForce(c) * (1 + 1e-9));
+        }
+      }
+      EXPECT_LT(force.norm(), 1e-9 * size);
+      EXPECT_LT(moment.norm(), 1e-9 * size * result.characteristic_length);
+      EXPECT_TRUE(g.analysis.in_equilibrium);
+      const auto& capacity = frictional ? g.analysis.load_capacity_frictional : g.analysis.load_capacity_frictionless;
+      ASSERT_TRUE(capacity.has_value());
+      EXPECT_GE(capacity->max_load_factor, 1 - 1e-9);
+      if (frictional) {
+        const auto spin = stability::FindSpinMode(g.contacts, result.reference_point, result.characteristic_length);
+        const double expected = stability::CalcRankingValue(
+            stability::CalcRollingStiffness(g.contacts, result.reference_point, result.load), result.characteristic_length,
+            spin).value;
+        EXPECT_NEAR(g.ranking_value, expected, 1e-9 * std::abs(expected));
+      }
+    }
+  }
+  // Ten times the grip force in weight: most sets of three fingers cannot carry 50 N inside
+  // μ = 0.5 (a finger below the centre of mass can, pressing harder), and the candidates say why.
+  request.density.reset();
+  request.mass = 5.1;
+  request.top_k = 1;
+  const GraspPlanResult heavy = PlanGrasps(mesh, hand, request);
+  for (const PlannedGrasp& g : heavy.frictional_grasps) EXPECT_TRUE(g.analysis.in_equilibrium);
+  long outside = 0;
+  for (const auto& [reason, count] : heavy.stats.frictional_candidates_rejected)
+    if (reason == "load_outside_friction_cones" || reason == "load_needs_pull") outside += count;
+  EXPECT_GT(outside, 0);
+  // Gravity along another axis turns the load.
+  request.mass = 0.1;
+  request.gravity = Vector3d(9.81, 0, 0);
+  EXPECT_TRUE(PlanGrasps(mesh, hand, request).load->force.isApprox(Vector3d(0.981, 0, 0), 1e-12));
+}
+
+TEST(GraspPlannerTest, BadLoadRequestsNameTheField) {
+  GraspPlanRequest r;
+  r.mass = 1;
+  r.density = 1000;
+  EXPECT_THAT([&] { ValidateRequest(r); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("at most one")));
+  r.density.reset();
+  r.mass = -1;
+  EXPECT_THAT([&] { ValidateRequest(r); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("request.mass = -1")));
+  r.mass = 1;
+  r.gravity = Vector3d::Zero();
+  EXPECT_THAT([&] { ValidateRequest(r); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("request.gravity")));
 }
 
 TEST(GraspPlannerTest, FindsFrictionlessStableGraspsInsideATorus) {
