@@ -129,7 +129,12 @@ Matrix6d ForceScaledStiffness::At(double s) const {
     if (!t.coupled) {
       for (int j = 0; j < 2; ++j) H -= (sa * sa / t.Margin(s, j)) * (t.q.col(j) * t.q.col(j).transpose());
     } else {
-      H -= (sa * sa) * (t.q * t.Margin(s).inverse() * t.q.transpose());
+      // A² Q M⁻¹ Qᵀ with the 2×2 inverse written out: Σ_ab (M⁻¹)_ab q_a q_bᵀ.
+      const Eigen::Matrix2d m = t.Margin(s);
+      const double f = sa * sa / m.determinant();
+      const auto q0 = t.q.col(0), q1 = t.q.col(1);
+      H -= f * (m(1, 1) * q0 * q0.transpose() + m(0, 0) * q1 * q1.transpose() -
+                m(0, 1) * (q0 * q1.transpose() + q1 * q0.transpose()));
     }
   }
   return H;
@@ -182,8 +187,17 @@ ForceScaledStiffness FrictionlessOfForces(const std::vector<Contact>& contacts, 
     const double f = s.f_x;
 
     // Eq. 19: H_kx = k_x [r_x; c × r_x][r_x; c × r_x]ᵀ. With a coupled K the tip slides
-    // freely under the tangential springs, which leaves k_eff = 1 / (K⁻¹)_xx along the normal.
-    const double k_normal = s.coupled ? 1.0 / s.K.inverse()(0, 0) : s.k_x;
+    // freely under the tangential springs, by β = k_tt⁻¹ k_tn per unit normal displacement,
+    // which leaves k_eff = k_xx - k_tnᵀ β = 1 / (K⁻¹)_xx along the normal.
+    Eigen::Vector2d beta = Eigen::Vector2d::Zero();
+    double k_normal = s.k_x;
+    if (s.coupled) {
+      const Eigen::Matrix2d k_tt = s.K.bottomRightCorner<2, 2>();
+      const Eigen::Vector2d k_tn = s.K.bottomLeftCorner<2, 1>();
+      const double det = k_tt.determinant();  // > 0: K is positive definite
+      beta = Eigen::Vector2d(k_tt(1, 1) * k_tn[0] - k_tt(0, 1) * k_tn[1], k_tt(0, 0) * k_tn[1] - k_tt(1, 0) * k_tn[0]) / det;
+      k_normal = s.K(0, 0) - k_tn.dot(beta);
+    }
     H.K0 += k_normal * Outer(w_x, w_x);
 
     // Eq. 17: H_f = f_x [0, [r_x×]ᵀ; [r_x×], ½([c×][r_x×]ᵀ + [r_x×][c×]ᵀ)].
@@ -213,12 +227,12 @@ ForceScaledStiffness FrictionlessOfForces(const std::vector<Contact>& contacts, 
       // β = k_tt⁻¹ k_tn per unit of it: each sliding direction's twist gains β_j w_x, and the
       // force terms gain their cross terms (docs/stability-model.md).
       t.coupled = true;
-      const Eigen::Vector2d beta = t.k.ldlt().solve(s.K.bottomLeftCorner<2, 1>());
       const Eigen::Vector2d kp(kp_b, kp_a);
-      for (int j = 0; j < 2; ++j) {
-        H.K1 -= f * (beta[j] * SymOuter(w_x, t.q.col(j)) + kp[j] * beta[j] * beta[j] * Outer(w_x, w_x));
-        t.q.col(j) += beta[j] * kp[j] * w_x;
-      }
+      // K1 -= f Σ_j [β_j (w_x q_jᵀ + q_j w_xᵀ) + κ'_j β_j² w_x w_xᵀ], summed over j first.
+      const Vector6d q_beta = beta[0] * t.q.col(0) + beta[1] * t.q.col(1);
+      const double kp_beta2 = kp[0] * beta[0] * beta[0] + kp[1] * beta[1] * beta[1];
+      H.K1 -= f * (SymOuter(w_x, q_beta) + kp_beta2 * Outer(w_x, w_x));
+      for (int j = 0; j < 2; ++j) t.q.col(j) += beta[j] * kp[j] * w_x;
     }
     H.sliding.push_back(t);
   }

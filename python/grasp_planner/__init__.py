@@ -36,7 +36,9 @@ def plan(target, hand=None, **request):
         min_separation (m, default the tip radius); seed (1); threads (0: OpenMP's default;
         the output does not depend on it); time_limit (s, 0 for none);
         table: a Table in place of the hand's; site_spacing (m, 0 automatic), target_sites,
-        max_normal_tilt_deg, penetration_tolerance (m), min_force_share.
+        max_normal_tilt_deg, penetration_tolerance (m), min_force_share;
+        mass (kg) or density (kg/m³), and gravity (3,) m/s² in the mesh's frame: the object's
+        weight, which every grasp must carry (Plan.load, Grasp.holds).
     Raises ValueError naming the field for a bad request or hand; TypeError for a target
     that is neither a Mesh nor an Object. Expected outcomes (no grasp, none stable, the
     time limit) are in Plan.status and Plan.message.

@@ -143,6 +143,8 @@ class Grasp:
         self.verdict_excluding_spin = data.get("verdict_excluding_spin")
         self.ranked_verdict = self.verdict_excluding_spin if self.spin_mode is not None else self.verdict
         self.ferrari_canny = data.get("ferrari_canny_epsilon")
+        # With a weight: {"max_weight", "max_mass", "grip_force_needed", "holds_the_weight"}.
+        self.holds = data.get("holds")
         self.frictionless = ModelAnalysis(data["frictionless"])
         self.frictional = ModelAnalysis(data["frictional"])
         ranked = self.frictionless if list_name == "grasps" else self.frictional
@@ -202,6 +204,8 @@ class Plan:
         self.stats, self.mesh, self.hand, self.request = d["stats"], d["mesh"], d["hand"], d["request"]
         self.reference_point = np.asarray(d["reference_point"], dtype=np.float64)
         self.characteristic_length = d["characteristic_length"]
+        # The weight the grasps carry ({"mass", "force", "point"}), or None.
+        self.load = d.get("load")
         self.grasps = [Grasp(g, "grasps") for g in d["grasps"]]
         self.frictional_grasps = [Grasp(g, "frictional_grasps") for g in d["frictional_grasps"]]
         lists = {"grasps": self.grasps, "frictional_grasps": self.frictional_grasps}

@@ -176,8 +176,17 @@ grasp::planner::TablePlane MakeTable(double offset, const py::handle& normal) {
 grasp::planner::GraspPlanRequest MakeRequest(int top, int candidates, std::optional<double> min_separation,
                                              std::uint64_t seed, int threads, double time_limit, double site_spacing,
                                              int target_sites, double max_normal_tilt_deg,
-                                             double penetration_tolerance, double min_force_share) {
+                                             double penetration_tolerance, double min_force_share,
+                                             std::optional<double> mass = std::nullopt,
+                                             std::optional<double> density = std::nullopt,
+                                             const py::object& gravity = py::none()) {
   grasp::planner::GraspPlanRequest request;
+  request.mass = mass;
+  request.density = density;
+  if (!gravity.is_none()) {
+    if (!mass && !density) throw py::value_error("gravity needs mass or density");
+    request.gravity = ToVector3(gravity, "gravity");
+  }
   request.top_k = top;
   request.max_candidates = candidates;
   request.min_separation = min_separation;
@@ -458,10 +467,11 @@ Object(mesh, tip_radius=0.01)
       [](const py::object& target, const HandModel& hand, int top, int candidates,
          std::optional<double> min_separation, std::uint64_t seed, int threads, double time_limit,
          double site_spacing, int target_sites, double max_normal_tilt_deg, double penetration_tolerance,
-         double min_force_share, std::optional<grasp::planner::TablePlane> table) {
+         double min_force_share, std::optional<grasp::planner::TablePlane> table, std::optional<double> mass,
+         std::optional<double> density, const py::object& gravity) {
         return Plan(target, hand,
                     MakeRequest(top, candidates, min_separation, seed, threads, time_limit, site_spacing, target_sites,
-                                max_normal_tilt_deg, penetration_tolerance, min_force_share),
+                                max_normal_tilt_deg, penetration_tolerance, min_force_share, mass, density, gravity),
                     table);
       },
       py::arg("target"), py::arg("hand"), py::kw_only(), py::arg("top") = grasp::planner::GraspPlanRequest{}.top_k,
@@ -473,7 +483,8 @@ Object(mesh, tip_radius=0.01)
       py::arg("max_normal_tilt_deg") = grasp::planner::GraspPlanRequest{}.max_normal_tilt_deg,
       py::arg("penetration_tolerance") = grasp::planner::GraspPlanRequest{}.penetration_tolerance,
       py::arg("min_force_share") = grasp::planner::GraspPlanRequest{}.min_force_share,
-      py::arg("table") = py::none(),
+      py::arg("table") = py::none(), py::arg("mass") = py::none(), py::arg("density") = py::none(),
+      py::arg("gravity") = py::none(),
       "PlanGrasps() without the GIL; the plan JSON of grasp-plan as a Document.");
 
   m.def(

@@ -13,6 +13,8 @@ from conftest import MUSTARD, SHARED_MESHES, SOURCE_DIR, run_tool, without_timin
     (["--fingers", "3", "--top", "5"], {"fingers": 3}, {"top": 5}),
     (["--fingers", "4", "--friction", "0.5", "--top", "4", "--seed", "7", "--table", "0.0", "--tip-radius", "0.012"],
      {"fingers": 4, "friction": 0.5, "tip_radius": 0.012}, {"top": 4, "seed": 7, "table": gp.Table(0.0)}),
+    (["--friction", "0.5", "--top", "2", "--candidates", "2000", "--mass", "0.3", "--gravity", "0", "-9.81", "0"],
+     {"friction": 0.5}, {"top": 2, "candidates": 2000, "mass": 0.3, "gravity": (0, -9.81, 0)}),
 ])
 def test_python_plan_equals_cli_plan(tmp_path, mustard, flags, hand_kwargs, plan_kwargs):
     out = tmp_path / "cli.json"
@@ -95,3 +97,16 @@ def test_analyze_grasp_equals_grasp_stability(tmp_path, mustard):
         # and agree with what the plan reported
         np.testing.assert_array_equal(arrays.frictionless.hessian if g.list == "grasps" else arrays.frictional.hessian,
                                       g.frictionless.hessian if g.list == "grasps" else g.frictional.hessian)
+
+
+def test_grasps_of_a_plan_with_a_mass_carry_it(mustard):
+    """plan(mass=...): every frictional grasp holds the weight, and fed back (Grasp.grasp_file()
+    carries external_load and friction) it is in equilibrium with it."""
+    plan = gp.plan(mustard, gp.Hand(friction=0.5), top=2, candidates=2000, mass=0.3)
+    assert plan.load["mass"] == 0.3
+    assert plan.frictional_grasps
+    for g in plan.frictional_grasps:
+        assert g.holds["holds_the_weight"]
+        analysis = gp.analyze_grasp(g)
+        assert analysis.data["equilibrium_residual"]["in_equilibrium"]
+        assert analysis.data["load_capacity"]["frictional"]["max_load_factor"] >= 1
