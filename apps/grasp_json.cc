@@ -259,6 +259,14 @@ GraspInput ParseGraspJson(const std::string& text, const std::string& source) {
   return g;
 }
 
+stability::GraspAnalysisOptions AnalysisOptionsOf(const GraspInput& grasp) {
+  stability::GraspAnalysisOptions options;
+  options.characteristic_length = grasp.characteristic_length;
+  options.load = grasp.external_load;
+  options.friction = grasp.friction;
+  return options;
+}
+
 std::string NoReferencePointWarning(const std::string& source) {
   return source + " has no reference_point: the stiffness is taken about the origin [0, 0, 0], and its eigenvalues "
                   "(the ranking value) depend on that point; give the object's centroid (a plan's reference_point)";

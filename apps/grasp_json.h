@@ -29,6 +29,10 @@ struct GraspInput {
 /// @throws std::invalid_argument with a one-line message naming the file and field.
 GraspInput ParseGraspJson(const std::string& text, const std::string& source);
 
+/// The analysis options a grasp file asks for: its characteristic_length, external_load and
+/// friction (the grip-force scan on).
+stability::GraspAnalysisOptions AnalysisOptionsOf(const GraspInput& grasp);
+
 /// The warning for a grasp file without `reference_point` (`source` its name): the
 /// eigenvalues depend on the point, and the origin was used.
 std::string NoReferencePointWarning(const std::string& source);

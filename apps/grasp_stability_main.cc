@@ -29,12 +29,9 @@ int main(int argc, char** argv) {
 
   return grasp::io::RunTool("grasp-stability", [&]() -> int {
     const grasp::io::GraspInput grasp = grasp::io::ParseGraspJson(grasp::io::ReadTextFile(path), path);
-    grasp::stability::GraspAnalysisOptions options;
-    options.characteristic_length = grasp.characteristic_length;
+    grasp::stability::GraspAnalysisOptions options = grasp::io::AnalysisOptionsOf(grasp);
     if (length > 0.0) options.characteristic_length = length;
     options.analyze_grip_force = !no_grip;
-    options.load = grasp.external_load;
-    options.friction = grasp.friction;
     auto analysis = grasp::stability::AnalyzeGrasp(grasp.contacts, grasp.reference_point, options);
     // The eigenvalues depend on the point the stiffness is taken about: an answer must not
     // change silently because the point was left out.

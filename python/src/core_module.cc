@@ -519,8 +519,7 @@ Object(mesh, tip_radius=0.01)
       "analyze_grasp_document",
       [](const std::string& grasp_file_text, const std::string& source, bool grip_force_range) {
         const grasp::io::GraspInput grasp = grasp::io::ParseGraspJson(grasp_file_text, source);
-        grasp::stability::GraspAnalysisOptions options;
-        options.characteristic_length = grasp.characteristic_length;
+        grasp::stability::GraspAnalysisOptions options = grasp::io::AnalysisOptionsOf(grasp);
         options.analyze_grip_force = grip_force_range;
         grasp::stability::GraspAnalysis analysis;
         {
