@@ -336,8 +336,9 @@ TEST(ExternalLoadTest, ForceScaleWithALoadScalesTheGripOnly) {
 // A two-finger horizontal pinch of a weight W at the midpoint: each finger carries W/2 by
 // friction against its grip g, so the grasp holds t W for t ≤ 2 μ g / W, and the grip needed
 // for W is W / (2 μ).
-TEST(ExternalLoadTest, LoadCapacityOfAPinchIsTheFrictionConeBound) {
-  const double g = 8.0, W = 5.0, mu = 0.6;
+/// Two fingers at x = ±4 cm pressing with `grip` N along x and each lifting `weight` / 2 N
+/// along z: a pinch that carries a weight by friction.
+std::vector<Contact> Pinch(double grip, double weight) {
   std::vector<Contact> contacts(2);
   for (int i = 0; i < 2; ++i) {
     const double side = i == 0 ? 1.0 : -1.0;
@@ -346,8 +347,14 @@ TEST(ExternalLoadTest, LoadCapacityOfAPinchIsTheFrictionConeBound) {
     contacts[i].d1_C = Vector3d(0, 1, 0);
     contacts[i].kappa_f = 100;
     contacts[i].k_C = Vector3d(1000, 1000, 1000);
-    contacts[i].f_C = Vector3d(-side * g, 0, W / 2);
+    contacts[i].f_C = Vector3d(-side * grip, 0, weight / 2);
   }
+  return contacts;
+}
+
+TEST(ExternalLoadTest, LoadCapacityOfAPinchIsTheFrictionConeBound) {
+  const double g = 8.0, W = 5.0, mu = 0.6;
+  const std::vector<Contact> contacts = Pinch(g, W);
   ExternalLoad load;
   load.force = Vector3d(0, 0, -W);
   const LoadCapacity cap = CalcLoadCapacity(contacts, load, Vector3d::Zero(), mu, false);
@@ -372,16 +379,7 @@ TEST(ExternalLoadTest, LoadCapacityOfAPinchIsTheFrictionConeBound) {
 // about the axis (d the depth of the centre of mass below it), which the fingers alone lack.
 TEST(ExternalLoadTest, AHangingWeightStiffensTheSpinLikeAPendulum) {
   const double W = 4.0, depth = 0.03;
-  std::vector<Contact> contacts(2);
-  for (int i = 0; i < 2; ++i) {
-    const double side = i == 0 ? 1.0 : -1.0;
-    contacts[i].p_OC = Vector3d(0.04 * side, 0, 0);
-    contacts[i].nhat_C = Vector3d(side, 0, 0);
-    contacts[i].d1_C = Vector3d(0, 1, 0);
-    contacts[i].kappa_f = 100;
-    contacts[i].k_C = Vector3d(1000, 1000, 1000);
-    contacts[i].f_C = Vector3d(-side * 6.0, 0, W / 2);
-  }
+  const std::vector<Contact> contacts = Pinch(6.0, W);
   ExternalLoad load{Vector3d(0, 0, -W), Vector3d(0, 0, -depth)};
   const Matrix6d H = CalcRollingStiffness(contacts, Vector3d::Zero(), load);
   const Matrix6d H0 = CalcRollingStiffness(contacts, Vector3d::Zero());
