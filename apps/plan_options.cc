@@ -30,12 +30,11 @@ void AddPlanOptions(CLI::App& app, PlanOptions& o) {
   auto* mass = app.add_option("--mass", o.mass,
                               "the object's mass, kg: the grasp must hold its weight at the volume centroid "
                               "(docs/stability-model.md, External load)");
-  auto* density = app.add_option("--density", o.density, "instead of --mass: density, kg/m^3, times the closed mesh's volume")
-                      ->excludes(mass);
+  app.add_option("--density", o.density, "instead of --mass: density, kg/m^3, times the closed mesh's volume")
+      ->excludes(mass);
   app.add_option("--gravity", o.gravity,
                  "gravity in the mesh's frame, m/s^2 (3 numbers; default 0 0 -9.81, or -9.81 x the table normal)")
       ->expected(3);
-  (void)density;
   app.add_option("--candidates", o.candidates, "equilibrium candidates to rank (default 20000)");
   app.add_option("--top", o.top, "grasps to report per list (default 10); the first k are the same for any --top");
   app.add_option("--min-separation", o.min_separation,

@@ -56,10 +56,8 @@ bool ArticulatedHand::WithinLimits(const Eigen::VectorXd& x, double slack) const
   return true;
 }
 
-Eigen::Matrix3d ArticulatedHand::FingertipStiffness(int finger, const Eigen::VectorXd& x,
+Eigen::Matrix3d ArticulatedHand::FingertipStiffness(int finger, const std::vector<Eigen::Isometry3d>& X_BL,
                                                     const Eigen::Vector3d& p_B) const {
-  std::vector<Eigen::Isometry3d> X_BL;
-  LinkPoses(x, &X_BL);
   Eigen::Matrix<double, 3, Eigen::Dynamic> J = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, num_variables());
   for (int j : fingers[finger].joints) {
     const HandJoint& joint = joints[j];

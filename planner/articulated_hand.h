@@ -122,12 +122,13 @@ class ArticulatedHand {
 
   int num_variables() const { return static_cast<int>(variables.size()); }
   /// The translational stiffness (N/m, in B, 3×3 symmetric positive definite) of finger `finger`
-  /// at point p_B (m, in B; on its tip link) at variables x: K = (J K_q⁻¹ Jᵀ + I / k_s)⁻¹, J the
+  /// at point p_B (m, in B; on its tip link) in the posture whose link poses are X_BL (LinkPoses()): K = (J K_q⁻¹ Jᵀ + I / k_s)⁻¹, J the
   /// point's Jacobian over the finger's independent variables (a mimic or coupled joint adds its
   /// column times its multiplier to its leader's), K_q = diag(variable_stiffness), k_s
   /// structure_stiffness. The servos' own geometric term (∂Jᵀ/∂x f under a preload) is left out.
   /// @pre variable_stiffness is set.
-  Eigen::Matrix3d FingertipStiffness(int finger, const Eigen::VectorXd& x, const Eigen::Vector3d& p_B) const;
+  Eigen::Matrix3d FingertipStiffness(int finger, const std::vector<Eigen::Isometry3d>& X_BL,
+                                     const Eigen::Vector3d& p_B) const;
   /// Every joint's position from the variables: q_j = multiplier_j x_k + offset_j (0 for a
   /// fixed joint). x: num_variables().
   Eigen::VectorXd JointPositions(const Eigen::VectorXd& x) const;

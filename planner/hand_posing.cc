@@ -465,12 +465,14 @@ std::optional<CandidateRejection> PoseHand(const std::vector<stability::Contact>
     for (int f : start.finger) posture.fingertip_centres.push_back(X_OB * X_BL[hand.fingers[f].tip_link] * hand.fingers[f].p_LT);
     if (hand.variable_stiffness.size() > 0) {
       const Eigen::Matrix3d R_OB = X_OB.linear();
+      const Eigen::Isometry3d X_BO = X_OB.inverse();
       for (std::size_t i = 0; i < contacts.size(); ++i) {
         const Finger& f = hand.fingers[start.finger[i]];
         // Where the spring model's fingertip translates: a sphere's centre, a pad's contact.
         const Eigen::Vector3d p_B = f.kind == TipKind::kSphere ? Eigen::Vector3d(X_BL[f.tip_link] * f.p_LT)
-                                                               : Eigen::Vector3d(X_OB.inverse() * contacts[i].p_OC);
-        posture.fingertip_stiffness.push_back(R_OB * hand.FingertipStiffness(start.finger[i], x, p_B) * R_OB.transpose());
+                                                               : Eigen::Vector3d(X_BO * contacts[i].p_OC);
+        posture.fingertip_stiffness.push_back(R_OB * hand.FingertipStiffness(start.finger[i], X_BL, p_B) *
+                                              R_OB.transpose());
       }
     }
     if (const auto blocked = PlanPregrasp(ctx, contacts, start.finger, &posture)) {

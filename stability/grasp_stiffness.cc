@@ -334,34 +334,48 @@ ForceSplit SplitContactForces(const std::vector<Contact>& contacts, const Extern
   return split;
 }
 
+namespace {
+
+using ModelOfForces = ForceScaledStiffness (*)(const std::vector<Contact>&, const Vector3d&);
+
+/// A model with a load: built for the load share and for the grip share of the forces
+/// (SplitContactForces()), combined, and the load's own term added.
+ForceScaledStiffness WithLoad(ModelOfForces model, const std::vector<Contact>& contacts, const Vector3d& p_ref,
+                              const std::optional<ExternalLoad>& load, bool normal_only) {
+  if (!load) return model(contacts, p_ref);
+  const ForceSplit split = SplitContactForces(contacts, *load, p_ref, normal_only);
+  return Combine(model(WithForces(contacts, split.load_share), p_ref), model(WithForces(contacts, split.internal), p_ref),
+                 CalcLoadStiffness(*load, p_ref));
+}
+
+/// A model at the given forces (s = 1): no split is needed, only the load's own term.
+Matrix6d AtGivenForces(ModelOfForces model, const std::vector<Contact>& contacts, const Vector3d& p_ref,
+                       const std::optional<ExternalLoad>& load) {
+  Matrix6d H = model(contacts, p_ref).At(1.0);
+  if (load) H += CalcLoadStiffness(*load, p_ref);
+  return H;
+}
+
+}  // namespace
+
 ForceScaledStiffness MakeFrictionlessStiffness(const std::vector<Contact>& contacts, const Vector3d& p_ref,
                                                const std::optional<ExternalLoad>& load) {
-  if (!load) return FrictionlessOfForces(contacts, p_ref);
-  const ForceSplit split = SplitContactForces(contacts, *load, p_ref, /*normal_only=*/true);
-  return Combine(FrictionlessOfForces(WithForces(contacts, split.load_share), p_ref),
-                 FrictionlessOfForces(WithForces(contacts, split.internal), p_ref), CalcLoadStiffness(*load, p_ref));
+  return WithLoad(FrictionlessOfForces, contacts, p_ref, load, /*normal_only=*/true);
 }
 
 ForceScaledStiffness MakeRollingStiffness(const std::vector<Contact>& contacts, const Vector3d& p_ref,
                                           const std::optional<ExternalLoad>& load) {
-  if (!load) return RollingOfForces(contacts, p_ref);
-  const ForceSplit split = SplitContactForces(contacts, *load, p_ref, /*normal_only=*/false);
-  return Combine(RollingOfForces(WithForces(contacts, split.load_share), p_ref),
-                 RollingOfForces(WithForces(contacts, split.internal), p_ref), CalcLoadStiffness(*load, p_ref));
+  return WithLoad(RollingOfForces, contacts, p_ref, load, /*normal_only=*/false);
 }
 
 Matrix6d CalcFrictionlessStiffness(const std::vector<Contact>& contacts, const Vector3d& p_ref,
                                    const std::optional<ExternalLoad>& load) {
-  Matrix6d H = FrictionlessOfForces(contacts, p_ref).At(1.0);
-  if (load) H += CalcLoadStiffness(*load, p_ref);
-  return H;
+  return AtGivenForces(FrictionlessOfForces, contacts, p_ref, load);
 }
 
 Matrix6d CalcRollingStiffness(const std::vector<Contact>& contacts, const Vector3d& p_ref,
                               const std::optional<ExternalLoad>& load) {
-  Matrix6d H = RollingOfForces(contacts, p_ref).At(1.0);
-  if (load) H += CalcLoadStiffness(*load, p_ref);
-  return H;
+  return AtGivenForces(RollingOfForces, contacts, p_ref, load);
 }
 
 Matrix6d ShiftReferencePoint(const Matrix6d& H_old, const Vector3d& d) {

@@ -298,7 +298,9 @@ TEST(UrdfHandTest, FingertipStiffnessIsTheRestoringForceOfTheSettledFinger) {
         const double h = 1e-6;
         for (int a = 0; a < 3; ++a)
           K_fd.col(a) = -(restoring_force(h * Eigen::Vector3d::Unit(a)) - restoring_force(-h * Eigen::Vector3d::Unit(a))) / (2 * h);
-        const Eigen::Matrix3d K = hand.FingertipStiffness(static_cast<int>(f), x0, p0);
+        std::vector<Eigen::Isometry3d> X_BL0;
+        hand.LinkPoses(x0, &X_BL0);
+        const Eigen::Matrix3d K = hand.FingertipStiffness(static_cast<int>(f), X_BL0, p0);
         EXPECT_LT((K - K_fd).cwiseAbs().maxCoeff(), 1e-6 * K.cwiseAbs().maxCoeff())
             << finger.name << "\nclosed form\n" << K << "\nfinite differences\n" << K_fd;
         // The servos, not the links, set the stiffness where the finger can move.
