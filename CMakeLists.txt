@@ -31,6 +31,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(ccd REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 find_package(assimp 5.2 REQUIRED)
+find_package(tinyobjloader REQUIRED)  # OBJ files in-process (geometry/obj_import.h)
 find_package(urdfdom REQUIRED)  # URDF hands (planner/articulated_hand.cc)
 if(GRASP_PYTHON)
   # Debian's interpreter, the one python3-numpy and python3-pybind11 are installed for (a

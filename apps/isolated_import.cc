@@ -1,5 +1,7 @@
 #include "apps/isolated_import.h"
 
+#include "geometry/obj_import.h"
+
 #include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -154,6 +156,7 @@ double Timeout(double timeout, std::size_t bytes) {
 
 geometry::LoadedMesh LoadMeshIsolated(const std::string& path, const geometry::MeshLoadOptions& options,
                                       double timeout) {
+  if (geometry::IsObjFormat(std::filesystem::path(path).extension().string())) return geometry::LoadMesh(path, options);
   std::error_code ec;
   const auto bytes = std::filesystem::file_size(path, ec);
   const geometry::TriangleSoup soup = ImportIsolated(path, Timeout(timeout, ec ? 0 : static_cast<std::size_t>(bytes)),
@@ -164,6 +167,7 @@ geometry::LoadedMesh LoadMeshIsolated(const std::string& path, const geometry::M
 geometry::LoadedMesh LoadMeshFromMemoryIsolated(const void* data, std::size_t size, const std::string& format_hint,
                                                 const std::string& name, const geometry::MeshLoadOptions& options,
                                                 double timeout) {
+  if (geometry::IsObjFormat(format_hint)) return geometry::LoadMeshFromMemory(data, size, format_hint, name, options);
   const geometry::TriangleSoup soup = ImportIsolated(name, Timeout(timeout, size), [&] {
     return geometry::ImportTriangleSoupFromMemory(data, size, format_hint, name, options);
   });

@@ -3,8 +3,10 @@
 /// Mesh import in a child process, for files that may be malformed: assimp 5.2 as Debian
 /// builds it crashes on some OFF files and loops forever on a PLY header without end_header
 /// (found by fuzzing, docs/bad-inputs.md). The child only imports (ImportTriangleSoup()) and
-/// returns the raw triangles through a pipe; welding and checks run in the caller. The
-/// tools use it; the library does not fork for its callers (a host program decides that).
+/// returns the raw triangles through a pipe; welding and checks run in the caller. OBJ
+/// files skip the child: tinyobjloader reads them in-process (geometry/obj_import.h, fuzzed
+/// in-process). The tools use it; the library does not fork for its callers (a host
+/// program decides that).
 /// Costs a fork, the child's cold heap and the copy of the triangles: measured 1.60 s
 /// against 1.46 s for a first in-process load of a 1M-triangle PLY, 0.12–0.15 s against
 /// 0.07–0.10 s for the 16k-triangle mustard bottle.

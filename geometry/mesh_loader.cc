@@ -1,11 +1,14 @@
 #include "geometry/mesh_loader.h"
 
+#include "geometry/obj_import.h"
+
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <filesystem>
@@ -84,6 +87,7 @@ LoadedMesh SoupToMesh(const Soup& soup, const std::string& name) {
   for (std::size_t i = 0; i < soup.faces.size(); ++i) F.row(i) = soup.faces[i].transpose();
   LoadedMesh loaded = MakeMesh(V, F, name);
   MeshLoadReport& report = loaded.report;
+  report.warnings.insert(report.warnings.begin(), soup.warnings.begin(), soup.warnings.end());
   report.meshes = soup.meshes;
   report.points_and_lines = soup.points_and_lines;
   if (report.points_and_lines > 0) {
@@ -255,8 +259,15 @@ TriangleSoup ImportTriangleSoup(const std::string& path, const MeshLoadOptions& 
     if (!probe) Fail(path, "cannot open for reading (permissions?)");
     if (probe.peek() == std::ifstream::traits_type::eof()) Fail(path, "is empty");
   }
-  Assimp::Importer importer;
   const std::string extension = fs::path(path).extension().string();
+  if (IsObjFormat(extension)) {
+    std::ifstream file(path, std::ios::binary | std::ios::ate);
+    std::string text(static_cast<std::size_t>(std::max<std::streamoff>(0, file.tellg())), '\0');
+    file.seekg(0);
+    if (!file.read(text.data(), static_cast<std::streamsize>(text.size()))) Fail(path, "cannot read the file");
+    return ImportObjSoup(text, path, options.scale_to_m);
+  }
+  Assimp::Importer importer;
   if (extension.empty() || !importer.IsExtensionSupported(extension)) {
     Fail(path, "unsupported format '" + extension + "' (assimp imports obj, stl, ply, off, gltf, glb, dae, 3mf, fbx and more)");
   }
@@ -267,6 +278,9 @@ TriangleSoup ImportTriangleSoupFromMemory(const void* data, std::size_t size, co
                                           const std::string& name, const MeshLoadOptions& options) {
   CheckOptions(name, options);
   if (data == nullptr || size == 0) Fail(name, "is empty");
+  if (IsObjFormat(format_hint)) {
+    return ImportObjSoup(std::string_view(static_cast<const char*>(data), size), name, options.scale_to_m);
+  }
   return Import(name, options, [&](Assimp::Importer& i) {
     return i.ReadFileFromMemory(data, size, kImportFlags, format_hint.c_str());
   });

@@ -56,13 +56,15 @@ struct TriangleSoup {
   std::vector<Eigen::Vector3i> faces;  ///< indices into points.
   int meshes{0};            ///< assimp meshes merged.
   int points_and_lines{0};  ///< point and line primitives dropped.
+  std::vector<std::string> warnings;  ///< the reader's, for MeshLoadReport::warnings (OBJ only).
 };
 
-/// Imports the file at `path` with assimp, in this process. assimp 5.2 as Debian builds it
+/// Imports the file at `path` in this process: an OBJ file with tinyobjloader
+/// (ImportObjSoup(), geometry/obj_import.h), any other format with assimp. assimp 5.2 as Debian builds it
 /// crashes, aborts or loops forever on some malformed files (docs/bad-inputs.md): a program
 /// that reads untrusted files runs this in a child process, as the command-line tools do
-/// (apps/isolated_import.h), and turns assimp's assert into an exception
-/// (apps/assimp_assert.cc).
+/// (apps/isolated_import.h; OBJ files it reads in-process), and turns assimp's assert into an
+/// exception (apps/assimp_assert.cc).
 /// @throws std::invalid_argument naming the file when it is missing, a directory,
 ///   unreadable, of a format assimp does not import, or has no meshes, or for bad options.
 TriangleSoup ImportTriangleSoup(const std::string& path, const MeshLoadOptions& options = {});

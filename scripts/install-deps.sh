@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev          # Eigen 3.4: linear algebra (stability, geometry)
   libfcl-dev libccd-dev  # FCL 0.7 + libccd: collision checks (geometry, planner)
   libassimp-dev          # assimp 5.2: mesh import (geometry)
+  libtinyobjloader-dev   # tinyobjloader 2.0: OBJ import in-process (geometry/obj_import.h)
   liburdfdom-dev         # urdfdom 3.0: URDF hands (planner/articulated_hand.cc)
   libtinyxml2-dev        # tinyxml2: the tests' own URDF walk (tests/planner/urdf_hand_test.cc)
   nlohmann-json3-dev     # JSON input and output (apps)

@@ -47,6 +47,7 @@ endfunction()
 
 grasp_add_geometry_test(mesh_validation_test geometry/mesh_validation_test.cc)
 grasp_add_geometry_test(mesh_loader_test geometry/mesh_loader_test.cc)
+grasp_add_geometry_test(obj_import_test geometry/obj_import_test.cc)
 grasp_add_geometry_test(ycb_meshes_test geometry/ycb_meshes_test.cc)
 add_test(NAME grasp_inspect_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_inspect_cli_test.sh

@@ -1,6 +1,7 @@
-// libFuzzer target: mesh bytes through LoadMeshFromMemoryIsolated() (assimp
-// ReadFileFromMemory) as the command-line tools call it (assimp runs in a child process, since
-// the Debian build crashes on some malformed files), validation and orientation, then the surface query and curvature at vertices and face
+// libFuzzer target: mesh bytes through LoadMeshFromMemoryIsolated() as the command-line
+// tools call it: OBJ through tinyobjloader in this process (geometry/obj_import.h), the other
+// formats through assimp's ReadFileFromMemory in a child process (the Debian build crashes on
+// some malformed files), then validation and orientation, then the surface query and curvature at vertices and face
 // centres. The first byte picks the format hint (obj, stl, ply, off, glb, or none:
 // assimp's own detection). Bad input may only end in std::invalid_argument; a crash, a
 // sanitizer report, another exception or a NaN in a result is a finding.

@@ -269,7 +269,9 @@ TEST(CurvatureTest, DegenerateFitsAreInvalidNotUncomputed) {
     std::ifstream in(std::string(GRASP_SOURCE_DIR) + "/tests/fuzz/corpus/mesh_import/" + name, std::ios::binary);
     ASSERT_TRUE(in) << name;
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    LoadedMesh loaded = LoadMeshFromMemory(bytes.data() + 1, bytes.size() - 1, "obj", name);  // byte 0: the hint
+    // Byte 0 is the fuzzer's hint. Read by assimp (no hint: its own detection), as when they
+    // were found: the OBJ reader refuses their garbled coordinates.
+    LoadedMesh loaded = LoadMeshFromMemory(bytes.data() + 1, bytes.size() - 1, "", name);
     TriangleMesh& mesh = loaded.mesh;
     OrientAndValidate(&mesh);
     const CurvatureEstimator curvature(mesh);

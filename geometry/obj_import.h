@@ -1,0 +1,29 @@
+#pragma once
+/// @file
+/// Wavefront OBJ import with tinyobjloader (Debian's libtinyobjloader-dev), in this process:
+/// the format nearly every scanned-object dataset (YCB, Google Scanned Objects) ships. A
+/// fresh process imports a 16k-triangle YCB scan in about 5 ms this way against 80–100 ms
+/// through assimp (whose first import pays for its importer registry and two 16 MiB
+/// buffers), with the same coordinates: both read floats, and on the 36 YCB scans every
+/// coordinate is bit-identical. Unlike assimp's importers it is fuzzed in-process
+/// (tests/fuzz/fuzz_mesh_import.cc), so the tools need no child process for OBJ files.
+
+#include <string>
+#include <string_view>
+
+#include "geometry/mesh_loader.h"
+
+namespace grasp::geometry {
+
+/// The triangles of the OBJ text `text` (its vertices times `scale_to_m`, in face order;
+/// one "mesh" per OBJ object or group that has faces). Polygons are fan-triangulated, a
+/// quad from its reflex corner if it has one (as assimp does); a polygon that is not convex
+/// is reported in the soup's `warnings`. Materials (`mtllib`) are not read.
+/// @throws std::invalid_argument naming `name` when tinyobjloader rejects the text, or
+///   naming the vertex for a coordinate that is missing or not a finite number.
+TriangleSoup ImportObjSoup(std::string_view text, const std::string& name, double scale_to_m);
+
+/// Whether a format hint or file extension ("obj", ".OBJ") is read by ImportObjSoup().
+bool IsObjFormat(const std::string& format_or_extension);
+
+}  // namespace grasp::geometry
