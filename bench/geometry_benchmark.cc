@@ -96,7 +96,7 @@ constexpr double kTip = 0.01, kDelta = 1e-4;
 // Baseline: the naive test, FCL collide of the full fingertip sphere with the mesh near
 // tangency (and wrong there: faceting makes most tangent spheres "collide").
 void BM_NaiveFingertipCollide(benchmark::State& state) {
-  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  auto bvh = std::make_shared<fcl::BVHModel<fcl::RSSd>>();
   std::vector<fcl::Vector3d> V;
   std::vector<fcl::Triangle> T;
   for (Eigen::Index v = 0; v < Mesh().num_vertices(); ++v) V.push_back(Mesh().V.row(v).transpose());

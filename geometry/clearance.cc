@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
 #include <vector>
 
@@ -33,21 +34,27 @@ bool Collide(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
 }  // namespace
 
 struct ClearanceChecker::Fcl {
-  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh;
+  std::shared_ptr<ObjectBvh> bvh;
   std::unique_ptr<fcl::CollisionObjectd> object;
+  // The object as an OBBRSS tree, built on the first query of a link mesh (BodyBvh).
+  std::once_flag body_tree_once;
+  std::unique_ptr<fcl::CollisionObjectd> body_tree;
   std::shared_ptr<fcl::Sphered> point{std::make_shared<fcl::Sphered>(0.0)};
+
+  /// The object's tree to collide `body` with: the RSS tree, or for a link mesh the OBBRSS one.
+  const fcl::CollisionObjectd& TargetFor(const CollisionShape& body) {
+    if (body.kind() != CollisionShape::Kind::kMesh) return *object;
+    std::call_once(body_tree_once, [this] {
+      body_tree = std::make_unique<fcl::CollisionObjectd>(
+          BuildBvh<BodyBvh>(bvh->vertices, bvh->num_vertices, bvh->tri_indices, bvh->num_tris),
+          fcl::Transform3d::Identity());
+    });
+    return *body_tree;
+  }
 };
 
 ClearanceChecker::ClearanceChecker(const TriangleMesh& mesh) : fcl_(std::make_unique<Fcl>()) {
-  std::vector<fcl::Vector3d> vertices(mesh.num_vertices());
-  for (Eigen::Index v = 0; v < mesh.num_vertices(); ++v) vertices[v] = mesh.V.row(v).transpose();
-  std::vector<fcl::Triangle> triangles;
-  triangles.reserve(mesh.num_faces());
-  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) triangles.emplace_back(mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
-  fcl_->bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-  fcl_->bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-  fcl_->bvh->addSubModel(vertices, triangles);
-  fcl_->bvh->endModel();
+  fcl_->bvh = BuildBvh<ObjectBvh>(mesh);
   fcl_->object = std::make_unique<fcl::CollisionObjectd>(fcl_->bvh, fcl::Transform3d::Identity());
 }
 
@@ -88,7 +95,7 @@ bool ClearanceChecker::LinkHits(const Eigen::Vector3d& c_O, const Eigen::Vector3
 }
 
 bool ClearanceChecker::BodyHits(const CollisionShape& body, const Eigen::Isometry3d& X_OS) const {
-  return Collide(fcl::CollisionObjectd(body.impl().fcl, fcl::Transform3d(X_OS.matrix())), *fcl_->object);
+  return Collide(fcl::CollisionObjectd(body.impl().fcl, fcl::Transform3d(X_OS.matrix())), fcl_->TargetFor(body));
 }
 
 std::vector<Eigen::Vector3d> ClearanceChecker::BodyContacts(const CollisionShape& body, const Eigen::Isometry3d& X_OS,
@@ -96,7 +103,7 @@ std::vector<Eigen::Vector3d> ClearanceChecker::BodyContacts(const CollisionShape
   const fcl::CollisionObjectd shape(body.impl().fcl, fcl::Transform3d(X_OS.matrix()));
   fcl::CollisionRequestd request(static_cast<std::size_t>(std::max(1, max_contacts)), /*enable_contact=*/true);
   fcl::CollisionResultd result;
-  fcl::collide(&shape, fcl_->object.get(), request, result);
+  fcl::collide(&shape, &fcl_->TargetFor(body), request, result);
   std::vector<Eigen::Vector3d> points;
   for (std::size_t i = 0; i < result.numContacts(); ++i) points.push_back(result.getContact(i).pos);
   return points;

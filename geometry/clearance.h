@@ -17,7 +17,8 @@ namespace grasp::geometry {
 /// thread-safe.
 class ClearanceChecker {
  public:
-  /// Builds FCL's BVHModel<OBBRSS> of the mesh (m, in O); the mesh is copied.
+  /// Builds FCL's BVHModel<RSS> of the mesh (m, in O; the mesh is copied), and on the first
+  /// query of a link mesh an OBBRSS one (FCL collides two meshes in one volume type only).
   explicit ClearanceChecker(const TriangleMesh& mesh);
   ~ClearanceChecker();
   ClearanceChecker(const ClearanceChecker&) = delete;

@@ -78,18 +78,6 @@ TriangleMesh BoxTriangles(const Eigen::Vector3d& size) {
   return m;
 }
 
-std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> Bvh(const TriangleMesh& mesh) {
-  std::vector<fcl::Vector3d> vertices(mesh.num_vertices());
-  for (Eigen::Index v = 0; v < mesh.num_vertices(); ++v) vertices[v] = mesh.V.row(v).transpose();
-  std::vector<fcl::Triangle> triangles;
-  triangles.reserve(mesh.num_faces());
-  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) triangles.emplace_back(mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
-  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-  bvh->addSubModel(vertices, triangles);
-  bvh->endModel();
-  return bvh;
-}
 
 }  // namespace
 
@@ -126,7 +114,7 @@ CollisionShape CollisionShape::Mesh(const TriangleMesh& mesh) {
     throw std::invalid_argument("collision shape: the mesh has no triangles or a non-finite vertex");
   auto impl = std::make_shared<Impl>();
   impl->kind = Kind::kMesh;
-  impl->fcl = Bvh(mesh);
+  impl->fcl = BuildBvh<BodyBvh>(mesh);
   impl->triangles = mesh;
   return CollisionShape(std::move(impl));
 }

@@ -21,7 +21,7 @@ class CollisionShape {
   static CollisionShape Box(const Eigen::Vector3d& size);
   /// Axis along S's z, centred (URDF's convention).
   static CollisionShape Cylinder(double radius, double length);
-  /// The mesh's vertices in S (m); FCL BVH (OBBRSS). @throws std::invalid_argument for an
+  /// The mesh's vertices in S (m); FCL BVH (RSS). @throws std::invalid_argument for an
   /// empty mesh.
   static CollisionShape Mesh(const TriangleMesh& mesh);
 

@@ -5,10 +5,45 @@
 #include <fcl/fcl.h>
 
 #include <memory>
+#include <vector>
 
 #include "geometry/collision_shape.h"
 
 namespace grasp::geometry {
+
+/// FCL's bounding-volume tree of an object: RSS (rectangle swept spheres) nodes. Of FCL
+/// 0.7's volumes that answer the sphere distance queries the clearance checks make, RSS builds
+/// 21–27 % faster than OBBRSS and takes 47 % less node memory, with the same answers on every
+/// plan checked (BENCHMARKS.md, issue 17); OBB and AABB have no sphere distance here.
+using ObjectBvh = fcl::BVHModel<fcl::RSSd>;
+/// A link mesh's tree, and the object's for colliding with link meshes: OBBRSS. FCL 0.7 has
+/// no oriented mesh-mesh traversal for RSS; its generic one copies both trees per query and
+/// crashed refitting them (a Barrett plan on the mustard bottle).
+using BodyBvh = fcl::BVHModel<fcl::OBBRSSd>;
+
+/// The tree of `num_vertices` vertices (m) and `num_triangles` triangles, copied into FCL's arrays.
+template <typename Bvh>
+std::shared_ptr<Bvh> BuildBvh(const fcl::Vector3d* vertices, int num_vertices, const fcl::Triangle* triangles,
+                              int num_triangles) {
+  auto bvh = std::make_shared<Bvh>();
+  bvh->beginModel(num_triangles, num_vertices);
+  bvh->addSubModel(std::vector<fcl::Vector3d>(vertices, vertices + num_vertices),
+                   std::vector<fcl::Triangle>(triangles, triangles + num_triangles));
+  bvh->endModel();
+  return bvh;
+}
+
+/// The tree of `mesh` (m, in its frame).
+template <typename Bvh>
+std::shared_ptr<Bvh> BuildBvh(const TriangleMesh& mesh) {
+  std::vector<fcl::Vector3d> vertices(static_cast<std::size_t>(mesh.num_vertices()));
+  for (Eigen::Index v = 0; v < mesh.num_vertices(); ++v) vertices[v] = mesh.V.row(v).transpose();
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(static_cast<std::size_t>(mesh.num_faces()));
+  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) triangles.emplace_back(mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
+  return BuildBvh<Bvh>(vertices.data(), static_cast<int>(vertices.size()), triangles.data(),
+                       static_cast<int>(triangles.size()));
+}
 
 struct CollisionShape::Impl {
   Kind kind{Kind::kSphere};

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <random>
+#include <thread>
 
 #include "geometry/curvature.h"
 #include "geometry/mesh_loader.h"
@@ -144,6 +145,52 @@ TEST(ClearanceTest, LinkCapsuleAgreesWithBruteForce) {
   }
   EXPECT_GT(checked, 400);
   EXPECT_GT(hits, 40);
+}
+
+// A link mesh collides with the object through the object's second (OBBRSS) tree, built on
+// first use: it must answer as the same body given as a primitive, from several threads at
+// once (the first queries race to build it).
+TEST(ClearanceTest, LinkMeshAgreesWithItsPrimitive) {
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> g(0, 1);
+  const Vector3d size(0.03, 0.012, 0.05);
+  const CollisionShape primitive = CollisionShape::Box(size);
+  const CollisionShape grown = CollisionShape::Box(size + Vector3d::Constant(2e-4));
+  const CollisionShape shrunk = CollisionShape::Box(size - Vector3d::Constant(2e-4));
+  const CollisionShape mesh_body = CollisionShape::Mesh(testing::MakeBox(size / 2));
+  for (const TriangleMesh& mesh : TestMeshes()) {
+    const ClearanceChecker checker(mesh);
+    const MeshReport report = [&] { TriangleMesh copy = mesh; return OrientAndValidate(&copy); }();
+    const double spread = 0.4 * report.bounds.diagonal().norm();
+    std::vector<Eigen::Isometry3d> poses;
+    for (int i = 0; i < 200; ++i) {
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear() = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+      X.translation() = report.bounds.center() + spread * Vector3d(g(rng), g(rng), g(rng));
+      poses.push_back(X);
+    }
+    std::vector<int> mesh_hits(poses.size()), contacts(poses.size());
+    auto run = [&](std::size_t first) {
+      for (std::size_t i = first; i < poses.size(); i += 2) {
+        mesh_hits[i] = checker.BodyHits(mesh_body, poses[i]);
+        contacts[i] = static_cast<int>(checker.BodyContacts(mesh_body, poses[i], 4).size());
+      }
+    };
+    std::thread other(run, 1);
+    run(0);
+    other.join();
+    int checked = 0, hits = 0;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const bool hit = checker.BodyHits(primitive, poses[i]);
+      if (checker.BodyHits(grown, poses[i]) != checker.BodyHits(shrunk, poses[i])) continue;  // grazing
+      EXPECT_EQ(mesh_hits[i] != 0, hit) << i;
+      EXPECT_EQ(contacts[i] > 0, hit) << i;
+      ++checked;
+      hits += hit;
+    }
+    EXPECT_GT(checked, 150);
+    EXPECT_GT(hits, 10);
+  }
 }
 
 TEST(ClearanceTest, SupportPlaneMatchesItsHalfSpace) {
