@@ -31,7 +31,9 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(ccd REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 find_package(assimp 5.2 REQUIRED)
-find_package(tinyobjloader REQUIRED)  # OBJ files in-process (geometry/obj_import.h)
+# tinyobjloader (libtinyobjloader-dev): OBJ files in-process; its header's implementation is
+# compiled into geometry/obj_import.cc, so that sanitizer and fuzz builds instrument it.
+find_path(TINYOBJLOADER_INCLUDE_DIR tiny_obj_loader.h REQUIRED)
 find_package(urdfdom REQUIRED)  # URDF hands (planner/articulated_hand.cc)
 if(GRASP_PYTHON)
   # Debian's interpreter, the one python3-numpy and python3-pybind11 are installed for (a

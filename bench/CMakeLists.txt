@@ -9,3 +9,8 @@ target_compile_definitions(geometry_benchmark PRIVATE GRASP_SHARED_MESHES="${PRO
 add_executable(planner_benchmark planner_benchmark.cc)
 target_link_libraries(planner_benchmark PRIVATE grasp::planner benchmark::benchmark OpenMP::OpenMP_CXX)
 target_compile_definitions(planner_benchmark PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+
+# The floor of issue 17 (bench/floor_bench.py): an OBJ read and an RSS tree, in a process of its own.
+add_executable(mesh_floor mesh_floor.cc)
+target_include_directories(mesh_floor PRIVATE ${TINYOBJLOADER_INCLUDE_DIR})
+target_link_libraries(mesh_floor PRIVATE fcl ccd)

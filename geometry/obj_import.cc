@@ -1,5 +1,8 @@
 #include "geometry/obj_import.h"
 
+// tinyobjloader's implementation is compiled here from Debian's header, not linked from its
+// shared library: the sanitizer and fuzz builds then instrument the parser too.
+#define TINYOBJLOADER_IMPLEMENTATION
 #include <tiny_obj_loader.h>
 
 #include <algorithm>

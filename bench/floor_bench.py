@@ -1,0 +1,63 @@
+#!/usr/bin/env python3
+"""grasp-plan against the floor (issue 17): each round runs, in fresh processes and in turn,
+mesh_floor (an OBJ read with tinyobjloader + FCL's BVHModel<RSS> build, nothing of the
+planner) and grasp-plan with each binary given, on each mesh and finger count. Reports the
+median wall time of each and the median of the per-round ratios to the floor (paired, so a
+slow moment of this shared machine lands on both), and each one's peak resident memory.
+
+Usage (from the project root, after scripts/build.sh):
+  bench/floor_bench.py [--rounds N] [--fingers 3 4] [--plan NAME=BINARY ...] MESH.obj ...
+Default: 7 rounds, 3 and 4 fingers, build/apps/grasp-plan as "plan".
+"""
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def run(command):
+    """Wall seconds and peak resident MiB of one fresh process (its output discarded)."""
+    start = time.perf_counter()
+    child = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _, status, usage = os.wait4(child.pid, 0)
+    wall = time.perf_counter() - start
+    code = os.waitstatus_to_exitcode(status)
+    if code not in (0, 3):  # 3: grasp-plan's "no stable grasp", still a full plan
+        sys.exit(f"floor_bench: {' '.join(command)} exited with {code}")
+    return wall, usage.ru_maxrss / 1024.0
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("meshes", nargs="+")
+    parser.add_argument("--rounds", type=int, default=7)
+    parser.add_argument("--fingers", type=int, nargs="+", default=[3, 4])
+    parser.add_argument("--floor", default="build/bench/mesh_floor")
+    parser.add_argument("--plan", action="append", default=[], metavar="NAME=BINARY")
+    args = parser.parse_args()
+    plans = [p.split("=", 1) for p in args.plan] or [["plan", "build/apps/grasp-plan"]]
+    out = os.path.join(tempfile.mkdtemp(prefix="floor_bench_"), "plan.json")
+    print("| mesh | fingers | floor | " + " | ".join(f"{n} | {n} / floor | {n} peak" for n, _ in plans) + " |")
+    print("|---|---|---|" + "---|---|---|" * len(plans))
+    for mesh in args.meshes:
+        for fingers in args.fingers:
+            floor, walls, ratios, peaks = [], {n: [] for n, _ in plans}, {n: [] for n, _ in plans}, {n: 0.0 for n, _ in plans}
+            for _ in range(args.rounds):
+                f, _ = run([args.floor, mesh])
+                floor.append(f)
+                for name, binary in plans:
+                    w, peak = run([binary, mesh, "--fingers", str(fingers), "-o", out])
+                    walls[name].append(w)
+                    ratios[name].append(w / f)
+                    peaks[name] = max(peaks[name], peak)
+            cells = [f"{1000 * statistics.median(walls[n]):.0f} ms | {statistics.median(ratios[n]):.2f}× | "
+                     f"{peaks[n]:.0f} MiB" for n, _ in plans]
+            print(f"| {os.path.basename(mesh)} | {fingers} | {1000 * statistics.median(floor):.0f} ms | "
+                  + " | ".join(cells) + " |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
