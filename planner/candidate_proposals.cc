@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <unordered_set>
+#include <cstdint>
 
 #include "planner/candidate_ranking.h"
 
@@ -15,14 +15,6 @@ namespace {
 /// on YCB meshes: looser adds proposals that refinement rejects, not grasps).
 double ProposalTilt(double max_tilt) { return 3 * max_tilt; }
 
-struct SiteHash {
-  std::size_t operator()(const std::array<int, 5>& a) const {
-    std::size_t h = 1469598103934665603ULL;  // FNV-1a
-    for (int v : a) h = (h ^ static_cast<std::size_t>(v + 1)) * 1099511628211ULL;
-    return h;
-  }
-};
-
 }  // namespace
 
 /// Lines sharing a voxel meet within about it, which tilts their balance by about
@@ -32,13 +24,31 @@ struct SiteHash {
 double VoxelSize(double spacing, double max_tilt, double L) { return std::max(0.5 * spacing, 8 * max_tilt * L); }
 
 std::vector<ContactSet> Interleave(const std::vector<std::vector<ContactSet>>& lists) {
+  // Round-robin over the lists, then keep each set's first occurrence: found by sorting the
+  // positions by set (stable, so the first of equal sets is the earliest), without a hash
+  // set's allocation per set (it was 4 % of a plan's CPU, serial).
   std::vector<ContactSet> mixed;
-  std::unordered_set<std::array<int, 5>, SiteHash> seen;
-  std::size_t longest = 0;
-  for (const auto& l : lists) longest = std::max(longest, l.size());
+  std::size_t longest = 0, total = 0;
+  for (const auto& l : lists) {
+    longest = std::max(longest, l.size());
+    total += l.size();
+  }
+  mixed.reserve(total);
   for (std::size_t i = 0; i < longest; ++i)
     for (const auto& l : lists)
-      if (i < l.size() && seen.insert(l[i].site).second) mixed.push_back(l[i]);
+      if (i < l.size()) mixed.push_back(l[i]);
+  std::vector<std::uint32_t> order(mixed.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return mixed[a].site < mixed[b].site; });
+  std::vector<char> first(mixed.size(), 0);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    first[order[k]] = k == 0 || mixed[order[k - 1]].site != mixed[order[k]].site;
+  }
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < mixed.size(); ++i)
+    if (first[i]) mixed[kept++] = mixed[i];
+  mixed.resize(kept);
   return mixed;
 }
 
