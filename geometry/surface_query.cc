@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
+#include <cstdint>
+#include <utility>
+#include <vector>
 
 namespace grasp::geometry {
 
@@ -62,7 +64,11 @@ Vector3d ClosestPointOnSegment(const Vector3d& p, const Vector3d& a, const Vecto
 
 SurfaceQuery::SurfaceQuery(const TriangleMesh& mesh) : mesh_(mesh) {
   faces_of_vertex_.resize(mesh.num_vertices());
-  std::map<std::pair<int, int>, int> faces_of_edge;
+  // Each edge (as its sorted vertex pair) with a face using it, sorted: an edge only one
+  // face uses is on the boundary. (A sort: a std::map of the edges took 0.6 s and 75 MiB at
+  // 1M triangles.)
+  std::vector<std::pair<std::uint64_t, int>> edge_faces;
+  edge_faces.reserve(static_cast<std::size_t>(3 * mesh.num_faces()));
   face_normals_.resize(mesh.num_faces(), 3);
   face_areas_.resize(mesh.num_faces());
   face_on_boundary_.assign(mesh.num_faces(), 0);
@@ -74,17 +80,21 @@ SurfaceQuery::SurfaceQuery(const TriangleMesh& mesh) : mesh_(mesh) {
     for (int k = 0; k < 3; ++k) {
       const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
       faces_of_vertex_[a].push_back(static_cast<int>(f));
-      ++faces_of_edge[std::minmax(a, b)];
+      const auto [lo, hi] = std::minmax(a, b);
+      edge_faces.emplace_back((static_cast<std::uint64_t>(static_cast<std::uint32_t>(lo)) << 32) |
+                                  static_cast<std::uint32_t>(hi),
+                              static_cast<int>(f));
       const double length = (mesh.V.row(a) - mesh.V.row(b)).norm();
       max_edge_ = std::max(max_edge_, length);
       edge_sum += length;
     }
   }
-  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      if (faces_of_edge[std::minmax(mesh.F(f, k), mesh.F(f, (k + 1) % 3))] == 1) face_on_boundary_[f] = 1;
-    }
+  std::sort(edge_faces.begin(), edge_faces.end());
+  for (std::size_t i = 0, j = 0; i < edge_faces.size(); i = j) {
+    while (j < edge_faces.size() && edge_faces[j].first == edge_faces[i].first) ++j;
+    if (j - i == 1) face_on_boundary_[edge_faces[i].second] = 1;
   }
+  std::vector<std::pair<std::uint64_t, int>>().swap(edge_faces);  // freed before the grids are built
   const double mean_edge = edge_sum / (3.0 * static_cast<double>(std::max<Eigen::Index>(1, mesh.num_faces())));
   vertex_grid_ = std::make_unique<PointGrid>(mesh.V, 2.0 * mean_edge);
 
