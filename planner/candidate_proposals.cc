@@ -25,8 +25,8 @@ double VoxelSize(double spacing, double max_tilt, double L) { return std::max(0.
 
 std::vector<ContactSet> Interleave(const std::vector<std::vector<ContactSet>>& lists) {
   // Round-robin over the lists, then keep each set's first occurrence: found by sorting the
-  // positions by set (stable, so the first of equal sets is the earliest), without a hash
-  // set's allocation per set (it was 4 % of a plan's CPU, serial).
+  // positions by (set, position), so the first of equal sets is the earliest, without a
+  // hash set's allocation per set (it was 4 % of a plan's CPU, serial).
   std::vector<ContactSet> mixed;
   std::size_t longest = 0, total = 0;
   for (const auto& l : lists) {
@@ -39,8 +39,9 @@ std::vector<ContactSet> Interleave(const std::vector<std::vector<ContactSet>>& l
       if (i < l.size()) mixed.push_back(l[i]);
   std::vector<std::uint32_t> order(mixed.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return mixed[a].site < mixed[b].site; });
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return mixed[a].site < mixed[b].site || (mixed[a].site == mixed[b].site && a < b);
+  });
   std::vector<char> first(mixed.size(), 0);
   for (std::size_t k = 0; k < order.size(); ++k) {
     first[order[k]] = k == 0 || mixed[order[k - 1]].site != mixed[order[k]].site;
