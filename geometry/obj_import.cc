@@ -40,7 +40,7 @@ Eigen::Vector3d PolygonNormal(const std::vector<Eigen::Vector3d>& p) {
 void CheckZeroCoordinates(std::string_view text, const std::vector<tinyobj::real_t>& v, const std::string& name) {
   std::size_t vertex = 0;
   for (std::size_t at = 0; at < text.size();) {
-    const std::size_t end = std::min(text.size(), text.find('\n', at));
+    const std::size_t end = std::min(text.size(), text.find_first_of("\r\n", at));  // as tinyobjloader splits lines
     std::string_view line = text.substr(at, end - at);
     at = end + 1;
     const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
@@ -114,6 +114,7 @@ TriangleSoup ImportObjSoup(std::string_view text, const std::string& name, doubl
       const int n = count;
       const std::size_t first = at;
       at += static_cast<std::size_t>(n);
+      if (at > mesh.indices.size()) break;  // (tinyobjloader gives an index per face corner)
       auto index = [&](int k) { return mesh.indices[first + static_cast<std::size_t>(k)].vertex_index; };
       if (n < 3) {
         ++soup.points_and_lines;

@@ -185,6 +185,9 @@ TEST(ObjImportTest, BadIndicesAreNamedErrors) {
     const std::string text = std::string("v 0 0 0\n v\t1 +0 0.0\r\nv 0 1 ") + coordinate + "\nf 1 2 3\n";
     EXPECT_THAT([&] { LoadMesh(dir.Write("bad.obj", text)); }, ThrowsMessage<std::invalid_argument>(HasSubstr(message)));
   }
+  // Old Mac line ends (CR only) split lines too.
+  EXPECT_THAT([&] { LoadMesh(dir.Write("cr.obj", "v 0 0 0\rv 1 0 0\rv 0 1 nan\rf 1 2 3\r")); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("vertex 2 has a non-finite coordinate ('nan')")));
   EXPECT_EQ(LoadMesh(dir.Write("zeros.obj", "v 0 0 0\n v\t1 +0 0.0\r\nv 0 1 -0e5\nf 1 2 3\n")).mesh.num_faces(), 1);
   // A quad with a bad index is not looked at for its reflex corner (no out-of-range read).
   EXPECT_THAT([&] { LoadMesh(dir.Write("quad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 7\n")); },
