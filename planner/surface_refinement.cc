@@ -28,14 +28,18 @@ std::optional<RefinedContacts> RefineOnSurface(const std::vector<SurfacePatch>& 
   Vars psi = Vars::Ones(n);  // φ / mean φ
   Eigen::Matrix<double, 7, Eigen::Dynamic, 0, 7, 15> J(7, vars);
   Eigen::Matrix<double, 7, 1> r;
+  Eigen::Vector3d d2[5];  // each patch's second principal direction, once (d2() is a cross product)
+  for (int i = 0; i < n; ++i) d2[i] = patches[i].d2();
   for (int it = 0;; ++it) {
     // The wrenches at the current offsets, and the residual with the normalisation row.
     r.setZero();
     J.setZero();
     for (int i = 0; i < n; ++i) {
       const SurfacePatch& s = patches[i];
-      out.p_OC[i] = s.PointAt(out.offset[i]);
-      out.nhat_C[i] = s.NormalAt(out.offset[i]);
+      const Eigen::Vector2d& u = out.offset[i];
+      // s.PointAt(u) and s.NormalAt(u), with d2 computed once.
+      out.p_OC[i] = s.p_OC + u[0] * s.d1_C + u[1] * d2[i] + (-0.5 * (s.kappa1 * u[0] * u[0] + s.kappa2 * u[1] * u[1])) * s.nhat_C;
+      out.nhat_C[i] = (s.nhat_C + s.kappa1 * u[0] * s.d1_C + s.kappa2 * u[1] * d2[i]).normalized();
       const Eigen::Vector3d c = (out.p_OC[i] - p_ref) / L;
       const Eigen::Vector3d& nh = out.nhat_C[i];
       r.head<3>() += psi[i] * nh;
@@ -45,7 +49,7 @@ std::optional<RefinedContacts> RefineOnSurface(const std::vector<SurfacePatch>& 
       J.block<3, 1>(3, 3 * i + 2) = c.cross(nh);
       J(6, 3 * i + 2) = 1;
       // d/du_k of [n; c × n] = [κ_k d_k; (d_k / L) × n + c × κ_k d_k], scaled by max_offset.
-      const Eigen::Vector3d d[2] = {s.d1_C, s.d2()};
+      const Eigen::Vector3d d[2] = {s.d1_C, d2[i]};
       const double kappa[2] = {s.kappa1, s.kappa2};
       for (int k = 0; k < 2; ++k) {
         const Eigen::Vector3d dn = kappa[k] * d[k];
@@ -58,7 +62,14 @@ std::optional<RefinedContacts> RefineOnSurface(const std::vector<SurfacePatch>& 
     if (out.residual < 1e-9 || it == iterations) break;
     // The smallest step that zeroes the linearised residual: Δ = -Jᵀ (J Jᵀ + μ I)⁻¹ r;
     // μ keeps collinear contacts (which cannot balance a moment about their line) finite.
-    Eigen::Matrix<double, 7, 7> JJt = J.lazyProduct(J.transpose());
+    // J Jᵀ is symmetric: its lower triangle, mirrored (each entry the same sum, in the same
+    // order, as the full product's).
+    // J Jᵀ is symmetric: its lower triangle, mirrored (each entry the same sum, in the same
+    // order, as the full product's).
+    Eigen::Matrix<double, 7, 7> JJt;
+    for (int a = 0; a < 7; ++a) {
+      for (int b = a; b < 7; ++b) JJt(a, b) = JJt(b, a) = J.row(b).dot(J.row(a));
+    }
     JJt.diagonal().array() += 1e-10 * JJt.trace() + 1e-300;
     const Eigen::LDLT<Eigen::Matrix<double, 7, 7>> ldlt(JJt);
     if (ldlt.info() != Eigen::Success) return std::nullopt;
