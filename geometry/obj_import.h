@@ -1,11 +1,11 @@
 #pragma once
 /// @file
 /// Wavefront OBJ import with tinyobjloader (Debian's libtinyobjloader-dev), in this process:
-/// the format nearly every scanned-object dataset (YCB, Google Scanned Objects) ships. A
-/// fresh process imports a 16k-triangle YCB scan in about 5 ms this way against 80–100 ms
-/// through assimp (whose first import pays for its importer registry and two 16 MiB
-/// buffers), with the same coordinates: both read floats, and on the 36 YCB scans every
-/// coordinate is bit-identical. Unlike assimp's importers it is fuzzed in-process
+/// the format nearly every scanned-object dataset (YCB, Google Scanned Objects) ships. It
+/// reads a 16k-triangle YCB scan in about 4 ms; assimp's first import in a process took
+/// 56 ms here (its importer registry and two 16 MiB buffers; 78–104 ms in a fresh child,
+/// as the tools ran it), later ones about 5 ms. The coordinates are the same: both read
+/// floats, and on the 36 YCB scans every coordinate is bit-identical. Unlike assimp's importers it is fuzzed in-process
 /// (tests/fuzz/fuzz_mesh_import.cc), so the tools need no child process for OBJ files.
 
 #include <string>
