@@ -46,7 +46,8 @@ struct ClearanceChecker::Fcl {
     if (body.kind() != CollisionShape::Kind::kMesh) return *object;
     std::call_once(body_tree_once, [this] {
       body_tree = std::make_unique<fcl::CollisionObjectd>(
-          BuildBvh<BodyBvh>(bvh->vertices, bvh->num_vertices, bvh->tri_indices, bvh->num_tris),
+          BuildBvh<BodyBvh>(std::vector<fcl::Vector3d>(bvh->vertices, bvh->vertices + bvh->num_vertices),
+                            std::vector<fcl::Triangle>(bvh->tri_indices, bvh->tri_indices + bvh->num_tris)),
           fcl::Transform3d::Identity());
     });
     return *body_tree;

@@ -78,7 +78,6 @@ TriangleMesh BoxTriangles(const Eigen::Vector3d& size) {
   return m;
 }
 
-
 }  // namespace
 
 CollisionShape CollisionShape::Sphere(double radius) {

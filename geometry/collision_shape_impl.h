@@ -11,24 +11,22 @@
 
 namespace grasp::geometry {
 
-/// FCL's bounding-volume tree of an object: RSS (rectangle swept spheres) nodes. Of FCL
-/// 0.7's volumes that answer the sphere distance queries the clearance checks make, RSS builds
-/// 21–27 % faster than OBBRSS and takes 47 % less node memory, with the same answers on every
-/// plan checked (BENCHMARKS.md, issue 17); OBB and AABB have no sphere distance here.
+/// FCL's bounding-volume tree of an object: RSS (rectangle swept spheres) nodes, which
+/// answer the sphere distance queries the clearance checks make (OBB and AABB do not in FCL
+/// 0.7) with smaller nodes than OBBRSS: the 1M-triangle plan's peak fell 966 -> 728 MiB with
+/// identical plans (BENCHMARKS.md, issue 17).
 using ObjectBvh = fcl::BVHModel<fcl::RSSd>;
 /// A link mesh's tree, and the object's for colliding with link meshes: OBBRSS. FCL 0.7 has
 /// no oriented mesh-mesh traversal for RSS; its generic one copies both trees per query and
 /// crashed refitting them (a Barrett plan on the mustard bottle).
 using BodyBvh = fcl::BVHModel<fcl::OBBRSSd>;
 
-/// The tree of `num_vertices` vertices (m) and `num_triangles` triangles, copied into FCL's arrays.
+/// The tree of these vertices (m) and triangles (FCL copies them into its own arrays).
 template <typename Bvh>
-std::shared_ptr<Bvh> BuildBvh(const fcl::Vector3d* vertices, int num_vertices, const fcl::Triangle* triangles,
-                              int num_triangles) {
+std::shared_ptr<Bvh> BuildBvh(const std::vector<fcl::Vector3d>& vertices, const std::vector<fcl::Triangle>& triangles) {
   auto bvh = std::make_shared<Bvh>();
-  bvh->beginModel(num_triangles, num_vertices);
-  bvh->addSubModel(std::vector<fcl::Vector3d>(vertices, vertices + num_vertices),
-                   std::vector<fcl::Triangle>(triangles, triangles + num_triangles));
+  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+  bvh->addSubModel(vertices, triangles);
   bvh->endModel();
   return bvh;
 }
@@ -41,8 +39,7 @@ std::shared_ptr<Bvh> BuildBvh(const TriangleMesh& mesh) {
   std::vector<fcl::Triangle> triangles;
   triangles.reserve(static_cast<std::size_t>(mesh.num_faces()));
   for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) triangles.emplace_back(mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
-  return BuildBvh<Bvh>(vertices.data(), static_cast<int>(vertices.size()), triangles.data(),
-                       static_cast<int>(triangles.size()));
+  return BuildBvh<Bvh>(vertices, triangles);
 }
 
 struct CollisionShape::Impl {

@@ -143,7 +143,7 @@ LoadedMesh MakeMesh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const 
   // Weld vertices at identical positions (assimp joins only vertices identical in every
   // attribute, so a seam in the texture or normals would otherwise cut the surface). Only
   // vertices that a face uses are kept, in the order faces first use them; equal positions
-  // are found by sorting (a hash map of positions took 0.44 s at 1M triangles, a sort 0.07).
+  // are found by sorting (not a hash map of positions: BENCHMARKS.md, issue 17).
   LoadedMesh out;
   std::vector<int> first_use;  // the used vertices, in the order faces first use them
   {

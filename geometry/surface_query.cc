@@ -65,8 +65,8 @@ Vector3d ClosestPointOnSegment(const Vector3d& p, const Vector3d& a, const Vecto
 SurfaceQuery::SurfaceQuery(const TriangleMesh& mesh) : mesh_(mesh) {
   faces_of_vertex_.resize(mesh.num_vertices());
   // Each edge (as its sorted vertex pair) with a face using it, sorted: an edge only one
-  // face uses is on the boundary. (A sort: a std::map of the edges took 0.6 s and 75 MiB at
-  // 1M triangles.)
+  // face uses is on the boundary. (A sort, not a std::map of the edges: see BENCHMARKS.md,
+  // issue 17, for what it saved at 1M triangles.)
   std::vector<std::pair<std::uint64_t, int>> edge_faces;
   edge_faces.reserve(static_cast<std::size_t>(3 * mesh.num_faces()));
   face_normals_.resize(mesh.num_faces(), 3);
