@@ -85,6 +85,12 @@ add_test(NAME grasp_bench_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_bench_cli_test.sh
                  $<TARGET_FILE:grasp-bench> $<TARGET_FILE:grasp-plan> ${PROJECT_SOURCE_DIR}
                  ${PROJECT_SOURCE_DIR}/../shared/meshes)
+# The job script of docs/grasp-bench.md on a one-node Slurm cluster started by the test
+# (about a minute; scripts/install-deps.sh installs slurm-wlm and munge).
+add_test(NAME slurm_cluster
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/slurm_cluster_test.sh
+                 $<TARGET_FILE_DIR:grasp-bench> ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared/meshes)
+set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 900)
 add_test(NAME report_browser
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/report_browser_test.sh
                  $<TARGET_FILE:grasp-plan> $<TARGET_FILE:grasp-report> ${PROJECT_SOURCE_DIR})
