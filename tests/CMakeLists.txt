@@ -62,7 +62,7 @@ function(grasp_add_planner_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE grasp::planner grasp_geometry_test_support GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES COST 25)  # whole plans: start early
 endfunction()
 
 grasp_add_planner_test(grasp_planner_test planner/grasp_planner_test.cc)
@@ -70,13 +70,15 @@ foreach(stage hand_model force_balance surface_refinement contact_sets contact_s
               object_model concurrent_plans)
   grasp_add_planner_test(${stage}_test planner/${stage}_test.cc)
 endforeach()
+target_link_libraries(concurrent_plans_test PRIVATE grasp::tools)  # the hand file reader
+target_compile_definitions(concurrent_plans_test PRIVATE GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Real hands: re-checked with the test's own URDF walk (tinyxml2) and FCL on the posed meshes.
 find_package(tinyxml2 REQUIRED)
 add_executable(urdf_hand_test planner/urdf_hand_test.cc)
 target_link_libraries(urdf_hand_test PRIVATE grasp::tools tinyxml2::tinyxml2 fcl ccd GTest::gtest_main)
 target_compile_definitions(urdf_hand_test PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
                                                   GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(urdf_hand_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(urdf_hand_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST 40)
 add_test(NAME grasp_plan_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_plan_cli_test.sh
                  $<TARGET_FILE:grasp-plan> $<TARGET_FILE:grasp-stability> ${PROJECT_SOURCE_DIR}
@@ -104,8 +106,21 @@ target_link_libraries(subdivide-mesh PRIVATE grasp::geometry)
 
 # The fuzz targets' seed corpora and past findings, replayed without libFuzzer (any
 # compiler): an input that once crashed stays a test (scripts/fuzz.sh runs the fuzzers).
-foreach(target grasp_json hand_json mesh_import)
+foreach(target grasp_json hand_json mesh_import urdf_hand)
   add_executable(fuzz_${target}_replay fuzz/fuzz_${target}.cc fuzz/replay_main.cc)
   target_link_libraries(fuzz_${target}_replay PRIVATE grasp::tools grasp_assimp_assert)
   add_test(NAME fuzz_${target}_corpus COMMAND fuzz_${target}_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
 endforeach()
+# The URDF target reads the bundled hands' meshes and parses with urdfdom itself.
+target_compile_definitions(fuzz_urdf_hand_replay PRIVATE GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(fuzz_urdf_hand_replay PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(fuzz_urdf_hand_replay PRIVATE ${urdfdom_LIBRARIES})
+
+# The longest tests start first. ctest runs tests in descending COST under -j; on a clean
+# clone (CI) it has no timing history, and a long test declared late would run alone at
+# the end. Figures: seconds under the sanitizers, about 10x the Release ones.
+set_tests_properties(grasp_bench_cli PROPERTIES COST 140)
+set_tests_properties(grasp_plan_cli PROPERTIES COST 70)
+set_tests_properties(slurm_cluster PROPERTIES COST 60)
+set_tests_properties(report_browser PROPERTIES COST 40)
+set_tests_properties(install_consumer PROPERTIES COST 10)
