@@ -59,6 +59,7 @@ class ClearanceChecker {
 };
 
 /// An optional table: the half-space nhat · x ≤ offset (nhat unit, pointing up, m) is solid.
+/// Immutable after construction; const queries are thread-safe.
 class SupportPlane {
  public:
   /// @throws std::invalid_argument if nhat is not unit length or a number is not finite.

@@ -85,6 +85,7 @@ CollisionShape CollisionShape::Sphere(double radius) {
   auto impl = std::make_shared<Impl>();
   impl->kind = Kind::kSphere;
   impl->fcl = std::make_shared<fcl::Sphered>(radius);
+  impl->fcl->computeLocalAABB();  // once, here (collision_shape_impl.h: Placed)
   impl->triangles = Revolved(radius, 0, false);
   return CollisionShape(std::move(impl));
 }
@@ -94,6 +95,7 @@ CollisionShape CollisionShape::Box(const Eigen::Vector3d& size) {
   auto impl = std::make_shared<Impl>();
   impl->kind = Kind::kBox;
   impl->fcl = std::make_shared<fcl::Boxd>(size);
+  impl->fcl->computeLocalAABB();  // once, here (collision_shape_impl.h: Placed)
   impl->triangles = BoxTriangles(size);
   return CollisionShape(std::move(impl));
 }
@@ -104,6 +106,7 @@ CollisionShape CollisionShape::Cylinder(double radius, double length) {
   auto impl = std::make_shared<Impl>();
   impl->kind = Kind::kCylinder;
   impl->fcl = std::make_shared<fcl::Cylinderd>(radius, length);
+  impl->fcl->computeLocalAABB();  // once, here (collision_shape_impl.h: Placed)
   impl->triangles = Revolved(radius, length, true);
   return CollisionShape(std::move(impl));
 }
@@ -123,12 +126,7 @@ const TriangleMesh& CollisionShape::triangles() const { return impl_->triangles;
 
 bool BodiesCollide(const CollisionShape& a, const Eigen::Isometry3d& X_a, const CollisionShape& b,
                    const Eigen::Isometry3d& X_b) {
-  const fcl::CollisionObjectd oa(a.impl().fcl, fcl::Transform3d(X_a.matrix()));
-  const fcl::CollisionObjectd ob(b.impl().fcl, fcl::Transform3d(X_b.matrix()));
-  fcl::CollisionRequestd request;
-  fcl::CollisionResultd result;
-  fcl::collide(&oa, &ob, request, result);
-  return result.isCollision();
+  return Collide({a.impl().fcl.get(), ToFcl(X_a)}, {b.impl().fcl.get(), ToFcl(X_b)});
 }
 
 }  // namespace grasp::geometry

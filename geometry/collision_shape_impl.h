@@ -28,6 +28,7 @@ std::shared_ptr<Bvh> BuildBvh(const std::vector<fcl::Vector3d>& vertices, const 
   bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
   bvh->addSubModel(vertices, triangles);
   bvh->endModel();
+  bvh->computeLocalAABB();  // here, once: FCL writes it into the shared tree otherwise (below)
   return bvh;
 }
 
@@ -41,6 +42,25 @@ std::shared_ptr<Bvh> BuildBvh(const TriangleMesh& mesh) {
   for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) triangles.emplace_back(mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
   return BuildBvh<Bvh>(vertices, triangles);
 }
+
+/// An FCL geometry at a pose, for one query. The queries pass shared geometries to FCL's
+/// (geometry, transform) overloads instead of wrapping them in fcl::CollisionObject: that
+/// constructor recomputes the geometry's local AABB, a write into the shared geometry, so two
+/// threads making objects of one shape race (ThreadSanitizer, scripts/test-tsan.sh).
+struct Placed {
+  const fcl::CollisionGeometryd* geometry;
+  fcl::Transform3d X;
+};
+
+/// Yes or no: one contact is enough.
+inline bool Collide(const Placed& a, const Placed& b) {
+  fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  fcl::collide(a.geometry, a.X, b.geometry, b.X, request, result);
+  return result.isCollision();
+}
+
+inline fcl::Transform3d ToFcl(const Eigen::Isometry3d& X) { return fcl::Transform3d(X.matrix()); }
 
 struct CollisionShape::Impl {
   Kind kind{Kind::kSphere};

@@ -79,6 +79,7 @@ LoadedMesh MeshFromTriangleSoup(const TriangleSoup& soup, const std::string& nam
 /// @throws std::invalid_argument naming the file when it is missing, a directory,
 ///   unreadable, of a format assimp does not import, or when the scene has no triangles
 ///   or a non-finite coordinate, or when the options are invalid.
+/// Thread-safe: each call has its own importer (tests/planner/concurrent_plans_test.cc).
 LoadedMesh LoadMesh(const std::string& path, const MeshLoadOptions& options = {});
 
 /// Loads a mesh from a buffer, as LoadMesh() does from a file.

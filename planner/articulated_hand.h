@@ -83,7 +83,9 @@ struct Finger {
   std::vector<int> joints;  ///< the moving joints between the root and the tip link, root first.
 };
 
-/// A hand file's description of the hand on top of its URDF (docs/hands.md).
+/// A hand file's description of the hand on top of its URDF (docs/hands.md). Immutable once
+/// LoadUrdfHand() returns it (shared as shared_ptr<const>): every const member is
+/// thread-safe, the link shapes included.
 class ArticulatedHand {
  public:
   std::string name;
@@ -185,6 +187,7 @@ struct UrdfHandSpec {
 /// the fingers and the self-collision pairs.
 /// @throws std::invalid_argument naming the file and the element (a link, joint or finger)
 ///   for anything missing, inconsistent or unreadable.
+/// Thread-safe (urdfdom's process-wide message handler is taken under a mutex).
 std::shared_ptr<const ArticulatedHand> LoadUrdfHand(const UrdfHandSpec& spec);
 
 /// The HandModel that plans with `hand`: its fingers; the tip radius and κ_f of its first

@@ -32,7 +32,9 @@ inline constexpr double kCreaseReachInTipRadii = 0.5;
 /// A hand of `fingers` identical fingers. Defaults suit a common three-finger hand. The
 /// hand owns its geometry rules (FingertipCentre(), crease_reach(), and the defaults of
 /// the link radius and the spacing, which follow the tip radius), so a library user and a
-/// command-line user get the same hand from the same fields.
+/// command-line user get the same hand from the same fields. A value: copies are independent
+/// (the ArticulatedHand they point to is shared and immutable); one HandModel may be read by
+/// many threads at once, as PlanGrasps() does.
 struct HandModel {
   int fingers{3};  ///< 2 to 5.
   /// Fingertip sphere radius (m), > 0: the collision body, tangent to the object at the

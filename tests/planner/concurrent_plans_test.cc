@@ -2,9 +2,12 @@
 // with OpenMP inside): the results equal those of the same plans made one after another.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <thread>
 #include <vector>
 
+#include "apps/file_io.h"
+#include "apps/plan_json.h"
 #include "geometry/mesh_loader.h"
 #include "planner/grasp_planner.h"
 
@@ -64,6 +67,89 @@ TEST(ConcurrentPlansTest, HostThreadsWithTheirOwnObjectsGetTheSequentialResults)
     threads.emplace_back([&, k] { results[k] = PlanGrasps(mesh, HandModel{}, request); });
   for (std::thread& t : threads) t.join();
   for (const GraspPlanResult& r : results) ExpectSame(reference, r);
+}
+
+// A real hand (URDF, posed and collided link by link) shared by host threads as well as the
+// object: the hand's link meshes and the object's OBBRSS copy for them (built on first use,
+// std::call_once) are read from every thread.
+TEST(ConcurrentPlansTest, HostThreadsSharingOneUrdfHandAndObjectGetTheSequentialResults) {
+  const std::string file = std::string(GRASP_SOURCE_DIR) + "/hands/barrett_bh282/hand.json";
+  const HandModel hand = io::ParseHandJson(io::ReadTextFile(file), file);
+  ASSERT_TRUE(hand.articulated);
+  GraspPlanRequest request;
+  request.max_candidates = 1500;
+  request.top_k = 3;
+  request.threads = 2;
+  std::vector<GraspPlanResult> sequential, concurrent(4);
+  // The first sequential call is on a fresh object: the OBBRSS copy is built inside it.
+  std::vector<geometry::TriangleMesh> meshes;
+  for (const char* name : {"ycb_025_mug", "ycb_006_mustard_bottle"})
+    meshes.push_back(geometry::LoadMesh(std::string(GRASP_SHARED_MESHES) + "/" + name + ".obj").mesh);
+  std::vector<std::unique_ptr<ObjectModel>> objects;
+  for (const auto& mesh : meshes) objects.push_back(std::make_unique<ObjectModel>(mesh));
+  for (std::size_t k = 0; k < concurrent.size(); ++k) {
+    GraspPlanRequest r = request;
+    r.seed = k;
+    sequential.push_back(PlanGrasps(*objects[k % 2], hand, r));
+  }
+  // Fresh objects again, so that the concurrent calls race to build the copy.
+  for (std::size_t m = 0; m < meshes.size(); ++m) objects[m] = std::make_unique<ObjectModel>(meshes[m]);
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < concurrent.size(); ++k)
+    threads.emplace_back([&, k] {
+      GraspPlanRequest r = request;
+      r.seed = k;
+      concurrent[k] = PlanGrasps(*objects[k % 2], hand, r);
+    });
+  for (std::thread& t : threads) t.join();
+  for (std::size_t k = 0; k < concurrent.size(); ++k) {
+    SCOPED_TRACE("plan " + std::to_string(k));
+    ASSERT_FALSE(sequential[k].grasps.empty());
+    ExpectSame(sequential[k], concurrent[k]);
+    for (std::size_t g = 0; g < sequential[k].grasps.size(); ++g) {
+      ASSERT_TRUE(sequential[k].grasps[g].hand_posture.has_value());
+      ASSERT_TRUE(concurrent[k].grasps[g].hand_posture.has_value());
+      EXPECT_EQ(sequential[k].grasps[g].hand_posture->q, concurrent[k].grasps[g].hand_posture->q);
+      EXPECT_TRUE(sequential[k].grasps[g].hand_posture->X_OP.isApprox(concurrent[k].grasps[g].hand_posture->X_OP, 0));
+    }
+  }
+}
+
+// Loading from host threads: meshes (OBJ in-process) and hand files (urdfdom, whose
+// message handler is process-wide, and assimp for the link meshes) give what a lone load gives.
+TEST(ConcurrentPlansTest, HostThreadsLoadingMeshesAndHandsGetWhatALoneLoadGets) {
+  const std::string mesh_file = std::string(GRASP_SHARED_MESHES) + "/ycb_025_mug.obj";
+  const std::vector<std::string> hand_files = {std::string(GRASP_SOURCE_DIR) + "/hands/barrett_bh282/hand.json",
+                                               std::string(GRASP_SOURCE_DIR) + "/hands/allegro_right/hand.json"};
+  const geometry::TriangleMesh mesh = geometry::LoadMesh(mesh_file).mesh;
+  std::vector<HandModel> hands;
+  for (const std::string& f : hand_files) hands.push_back(io::ParseHandJson(io::ReadTextFile(f), f));
+  constexpr int kThreads = 4;
+  std::vector<geometry::TriangleMesh> meshes(kThreads);
+  std::vector<HandModel> loaded(kThreads);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < kThreads; ++k)
+    threads.emplace_back([&, k] {
+      meshes[k] = geometry::LoadMesh(mesh_file).mesh;
+      loaded[k] = io::ParseHandJson(io::ReadTextFile(hand_files[k % 2]), hand_files[k % 2]);
+    });
+  for (std::thread& t : threads) t.join();
+  for (int k = 0; k < kThreads; ++k) {
+    SCOPED_TRACE("thread " + std::to_string(k));
+    EXPECT_EQ(meshes[k].V, mesh.V);
+    EXPECT_EQ(meshes[k].F, mesh.F);
+    const ArticulatedHand& a = *hands[k % 2].articulated;
+    const ArticulatedHand& b = *loaded[k].articulated;
+    ASSERT_EQ(a.links.size(), b.links.size());
+    for (std::size_t l = 0; l < a.links.size(); ++l) {
+      ASSERT_EQ(a.links[l].bodies.size(), b.links[l].bodies.size());
+      for (std::size_t i = 0; i < a.links[l].bodies.size(); ++i) {
+        EXPECT_EQ(a.links[l].bodies[i].shape.triangles().V, b.links[l].bodies[i].shape.triangles().V);
+        EXPECT_TRUE(a.links[l].bodies[i].X_LS.isApprox(b.links[l].bodies[i].X_LS, 0));
+      }
+    }
+    EXPECT_EQ(hands[k % 2].max_span, loaded[k].max_span);
+  }
 }
 
 }  // namespace
