@@ -410,12 +410,12 @@ std::string FormatSummary(const json& s) {
   return out.str();
 }
 
-std::vector<BenchRow> MergeTables(const std::vector<std::pair<std::string, BenchTable>>& tables) {
+std::vector<BenchRow> MergeTables(std::vector<std::pair<std::string, BenchTable>> tables) {
   std::vector<BenchRow> rows;
   std::map<long long, std::string> owner;  // index → file it came from
   std::string settings, dataset, first;
-  for (const auto& [source, table] : tables) {
-    for (const BenchRow& r : table.rows) {
+  for (auto& [source, table] : tables) {
+    for (BenchRow& r : table.rows) {
       const std::string s = r["settings"].get<std::string>(), d = r["dataset"].get<std::string>();
       if (first.empty()) {
         settings = s;
@@ -433,7 +433,7 @@ std::vector<BenchRow> MergeTables(const std::vector<std::pair<std::string, Bench
       if (!inserted)
         throw std::invalid_argument(source + ": mesh " + std::to_string(index) + " (" + r["file"].get<std::string>() +
                                     ") is also in " + it->second + ": shards overlap");
-      rows.push_back(r);
+      rows.push_back(std::move(r));
     }
   }
   SortRows(&rows);

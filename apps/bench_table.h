@@ -81,6 +81,6 @@ std::string FormatSummary(const nlohmann::json& summary);
 /// The rows of several tables, checked to belong to one run and sorted by index.
 /// @throws std::invalid_argument naming the files for rows with other settings or another
 ///   dataset, or for a mesh (an index) in two tables.
-std::vector<BenchRow> MergeTables(const std::vector<std::pair<std::string, BenchTable>>& tables);
+std::vector<BenchRow> MergeTables(std::vector<std::pair<std::string, BenchTable>> tables);
 
 }  // namespace grasp::io

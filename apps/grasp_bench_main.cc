@@ -101,26 +101,24 @@ std::string ProgressLine(std::size_t done, std::size_t total, std::size_t sessio
 }
 
 
-/// The whole results document (docs/grasp-bench.md).
-json ResultsJson(const std::vector<BenchRow>& rows, json settings, json dataset, bool complete, json wall_seconds) {
-  return json{{"tool", "grasp-bench"},
-              {"complete", complete},
-              {"wall_seconds", std::move(wall_seconds)},
-              {"settings", std::move(settings)},
-              {"dataset", std::move(dataset)},
-              {"summary", grasp::io::SummariseRows(rows)},
-              {"rows", rows}};
-}
-
-/// Writes the CSV and the JSON atomically; `wall_seconds` is this session's wall-clock time
-/// (null for a merge).
-void WriteTables(const std::string& csv_path, const std::string& json_path, std::vector<BenchRow> rows,
+/// Writes the CSV and the JSON (docs/grasp-bench.md) atomically; `wall_seconds` is this
+/// session's wall-clock time (null for a merge). Returns the summary. The rows are taken by
+/// value and moved into the JSON document: a merge of 10 000 rows held four copies of each.
+json WriteTables(const std::string& csv_path, const std::string& json_path, std::vector<BenchRow> rows,
                  const json& settings, const json& dataset, bool complete, const json& wall_seconds) {
   grasp::io::SortRows(&rows);
+  json summary = grasp::io::SummariseRows(rows);
   std::string text = grasp::io::CsvHeader();
   for (const BenchRow& r : rows) text += grasp::io::RowToCsv(r);
   grasp::io::WriteFileAtomically(csv_path, text);
-  if (!json_path.empty()) grasp::io::WriteFileAtomically(json_path, ResultsJson(rows, settings, dataset, complete, wall_seconds).dump(2) + "\n");
+  text = std::string();
+  if (!json_path.empty()) {
+    const json document{{"tool", "grasp-bench"}, {"complete", complete}, {"wall_seconds", wall_seconds},
+                        {"settings", settings},  {"dataset", dataset},   {"summary", summary},
+                        {"rows", std::move(rows)}};
+    grasp::io::WriteFileAtomically(json_path, document.dump(2) + "\n");
+  }
+  return summary;
 }
 
 int Merge(const std::vector<std::string>& inputs, const std::string& out, const std::string& json_path) {
@@ -131,7 +129,7 @@ int Merge(const std::vector<std::string>& inputs, const std::string& out, const 
       std::cerr << "grasp-bench: warning: " << path << ": a torn last line (" << tables.back().second.torn_bytes
                 << " bytes) left out: that shard was interrupted\n";
   }
-  const std::vector<BenchRow> rows = grasp::io::MergeTables(tables);
+  std::vector<BenchRow> rows = grasp::io::MergeTables(std::move(tables));
   if (rows.empty()) throw std::invalid_argument("the inputs have no rows to merge");
   const std::string dataset_id = rows.front()["dataset"].get<std::string>();
   const long size = std::stol(dataset_id.substr(0, dataset_id.find(':')));
@@ -145,10 +143,10 @@ int Merge(const std::vector<std::string>& inputs, const std::string& out, const 
     for (std::size_t i = 0; i < std::min<std::size_t>(10, missing.size()); ++i) std::cerr << " " << missing[i];
     std::cerr << (missing.size() > 10 ? " ...)" : ")") << ": a shard is missing or unfinished\n";
   }
-  json inputs_json = inputs;
-  WriteTables(out, json_path, rows, json{{"id", rows.front()["settings"]}},
-              json{{"id", dataset_id}, {"merged_from", inputs_json}}, missing.empty(), nullptr);
-  std::cout << grasp::io::FormatSummary(grasp::io::SummariseRows(rows));
+  const json settings{{"id", rows.front()["settings"]}};
+  const json summary = WriteTables(out, json_path, std::move(rows), settings,
+                                   json{{"id", dataset_id}, {"merged_from", inputs}}, missing.empty(), nullptr);
+  std::cout << grasp::io::FormatSummary(summary);
   return 0;
 }
 
