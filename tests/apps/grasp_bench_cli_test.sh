@@ -22,8 +22,6 @@ cp "$shared/ycb_005_tomato_soup_can.obj" "$data/sub/"
 printf 'v 0 0 0\nv 1 0\nf 1 2 3\n' >"$data/broken.obj"
 echo "not a mesh" >"$data/README.txt"
 opts=(--candidates 400 --top 3 --seed 7 --threads 1 -q)
-# The rows without timings and peak memory, for comparing runs.
-stable_rows() { jq -c '[.rows[] | with_entries(select(.key | test("_seconds$|^peak_rss_mib$") | not))]' "$1"; }
 
 # The whole run: a row per mesh, the broken one an error row, in path order.
 if [ "$(run "$data" "${opts[@]}" --out "$tmp/all.csv" --json "$tmp/all.json")" -eq 0 ] \

@@ -121,7 +121,6 @@ grep -q '^#SBATCH --array' "$job" || die "no job script under '### A Slurm job a
 unset SHARDS
 export PATH="$apps:$PATH"  # the job finds grasp-bench on the PATH it inherits
 opts=(--include 'ycb_*' --fingers 3 --seed 1)
-stable_rows() { jq -c '[.rows[] | with_entries(select(.key | test("_seconds$|^peak_rss_mib$") | not))]' "$1"; }
 [ "$(run "$shared" "${opts[@]}" --threads 2 --out "$tmp/single.csv" --json "$tmp/single.json" -q)" -eq 0 ] \
   || die "the single-process run: $(cat "$tmp/err")"
 [ "$(jq '.rows | length' "$tmp/single.json")" -eq 36 ] || die "the single-process run has $(jq '.rows | length' "$tmp/single.json") rows, not 36"
