@@ -78,14 +78,20 @@ TriangleMesh BoxTriangles(const Eigen::Vector3d& size) {
   return m;
 }
 
+/// An FCL primitive with its local AABB computed once, here: queries only read it (FCL would
+/// otherwise write it into the shared geometry per query; collision_shape_impl.h, Placed).
+std::shared_ptr<fcl::CollisionGeometryd> Primitive(std::shared_ptr<fcl::CollisionGeometryd> shape) {
+  shape->computeLocalAABB();
+  return shape;
+}
+
 }  // namespace
 
 CollisionShape CollisionShape::Sphere(double radius) {
   CheckSize(radius, "sphere radius");
   auto impl = std::make_shared<Impl>();
   impl->kind = Kind::kSphere;
-  impl->fcl = std::make_shared<fcl::Sphered>(radius);
-  impl->fcl->computeLocalAABB();  // once, here (collision_shape_impl.h: Placed)
+  impl->fcl = Primitive(std::make_shared<fcl::Sphered>(radius));
   impl->triangles = Revolved(radius, 0, false);
   return CollisionShape(std::move(impl));
 }
@@ -94,8 +100,7 @@ CollisionShape CollisionShape::Box(const Eigen::Vector3d& size) {
   for (int i = 0; i < 3; ++i) CheckSize(size[i], "box size");
   auto impl = std::make_shared<Impl>();
   impl->kind = Kind::kBox;
-  impl->fcl = std::make_shared<fcl::Boxd>(size);
-  impl->fcl->computeLocalAABB();  // once, here (collision_shape_impl.h: Placed)
+  impl->fcl = Primitive(std::make_shared<fcl::Boxd>(size));
   impl->triangles = BoxTriangles(size);
   return CollisionShape(std::move(impl));
 }
@@ -105,8 +110,7 @@ CollisionShape CollisionShape::Cylinder(double radius, double length) {
   CheckSize(length, "cylinder length");
   auto impl = std::make_shared<Impl>();
   impl->kind = Kind::kCylinder;
-  impl->fcl = std::make_shared<fcl::Cylinderd>(radius, length);
-  impl->fcl->computeLocalAABB();  // once, here (collision_shape_impl.h: Placed)
+  impl->fcl = Primitive(std::make_shared<fcl::Cylinderd>(radius, length));
   impl->triangles = Revolved(radius, length, true);
   return CollisionShape(std::move(impl));
 }
