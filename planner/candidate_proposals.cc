@@ -15,6 +15,13 @@ namespace {
 /// on YCB meshes: looser adds proposals that refinement rejects, not grasps).
 double ProposalTilt(double max_tilt) { return 3 * max_tilt; }
 
+/// A hash of a set's site indices (unused entries are -1), for the table below.
+std::uint64_t SiteHash(const std::array<int, 5>& site) {
+  std::uint64_t h = 0x9E3779B97F4A7C15ull;
+  for (const int s : site) h = (h ^ static_cast<std::uint32_t>(s)) * 0xBF58476D1CE4E5B9ull;
+  return h ^ (h >> 31);
+}
+
 }  // namespace
 
 /// Lines sharing a voxel meet within about it, which tilts their balance by about
@@ -24,33 +31,34 @@ double ProposalTilt(double max_tilt) { return 3 * max_tilt; }
 double VoxelSize(double spacing, double max_tilt, double L) { return std::max(0.5 * spacing, 8 * max_tilt * L); }
 
 std::vector<ContactSet> Interleave(const std::vector<std::vector<ContactSet>>& lists) {
-  // Round-robin over the lists, then keep each set's first occurrence: found by sorting the
-  // positions by (set, position), so the first of equal sets is the earliest, without a
-  // hash set's allocation per set (it was 4 % of a plan's CPU, serial).
-  std::vector<ContactSet> mixed;
+  // Round-robin over the lists, keeping each set's first occurrence: the sets kept so far
+  // are found in an open-addressing table of their indices in the output. It replaced a sort
+  // of all positions (20-30 ms of serial time on a 16k-triangle mesh, most of it cache misses
+  // and fresh pages for the copies), and a hash set with an allocation per set before that.
   std::size_t longest = 0, total = 0;
   for (const auto& l : lists) {
     longest = std::max(longest, l.size());
     total += l.size();
   }
-  mixed.reserve(total);
-  for (std::size_t i = 0; i < longest; ++i)
-    for (const auto& l : lists)
-      if (i < l.size()) mixed.push_back(l[i]);
-  std::vector<std::uint32_t> order(mixed.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return mixed[a].site < mixed[b].site || (mixed[a].site == mixed[b].site && a < b);
-  });
-  std::vector<char> first(mixed.size(), 0);
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    first[order[k]] = k == 0 || mixed[order[k - 1]].site != mixed[order[k]].site;
+  std::vector<ContactSet> kept;
+  kept.reserve(total);
+  constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
+  int bits = 4;
+  while ((std::size_t{1} << bits) < total + total / 2) ++bits;  // load at most 2/3
+  const std::size_t mask = (std::size_t{1} << bits) - 1;
+  std::vector<std::uint32_t> table(mask + 1, kEmpty);
+  for (std::size_t i = 0; i < longest; ++i) {
+    for (const auto& l : lists) {
+      if (i >= l.size()) continue;
+      const ContactSet& set = l[i];
+      std::size_t slot = SiteHash(set.site) >> (64 - bits);
+      while (table[slot] != kEmpty && kept[table[slot]].site != set.site) slot = (slot + 1) & mask;
+      if (table[slot] != kEmpty) continue;  // an earlier list or position proposed it
+      table[slot] = static_cast<std::uint32_t>(kept.size());
+      kept.push_back(set);
+    }
   }
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < mixed.size(); ++i)
-    if (first[i]) mixed[kept++] = mixed[i];
-  mixed.resize(kept);
-  return mixed;
+  return kept;
 }
 
 Proposals ProposeCandidates(const PlacementContext& ctx, const ProposalSettings& settings,

@@ -37,6 +37,14 @@ void SortUniqueShuffle(std::vector<ContactSet>* sets, long max_sets, std::uint64
   if (static_cast<long>(sets->size()) > max_sets) sets->resize(max_sets);
 }
 
+/// The fingertip centre at each site (m, in O), index-aligned: computed once per site, not
+/// once per set that uses it.
+std::vector<Eigen::Vector3d> FingertipCentres(const std::vector<ContactSite>& sites, const HandModel& hand) {
+  std::vector<Eigen::Vector3d> centre(sites.size());
+  for (std::size_t i = 0; i < sites.size(); ++i) centre[i] = hand.FingertipCentre(sites[i].p_OC, sites[i].nhat_C);
+  return centre;
+}
+
 /// The span and spacing limits between fingertip centres.
 bool CentresCompatible(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const HandModel& hand) {
   const double d = (a - b).norm();
@@ -137,8 +145,7 @@ std::vector<ContactSet> ProposeConcurrentSets(const std::vector<ContactSite>& si
   if (cells.empty()) return sets;
   const long per_cell = std::max<long>(32, 4 * options.max_proposals / static_cast<long>(cells.size()));
   const long total_limit = 2 * options.max_proposals;
-  std::vector<Eigen::Vector3d> centre(sites.size());
-  for (std::size_t i = 0; i < sites.size(); ++i) centre[i] = hand.FingertipCentre(sites[i].p_OC, sites[i].nhat_C);
+  const std::vector<Eigen::Vector3d> centre = FingertipCentres(sites, hand);
 
   // Cells are independent: each fills its own list, in parallel, and the lists are joined
   // in cell order, so the result does not depend on the thread count.
@@ -187,10 +194,13 @@ std::vector<ContactSet> ProposeConcurrentSets(const std::vector<ContactSite>& si
     };
     recurse(recurse, 0, 0);
   }
-  for (const std::vector<ContactSet>& cell_sets : per_cell_sets) {
-    if (static_cast<long>(sets.size()) >= total_limit) break;
-    sets.insert(sets.end(), cell_sets.begin(), cell_sets.end());
-  }
+  // The cells joined in order, until the limit is reached, into one allocation (growing
+  // it cell by cell copied and faulted in fresh pages several times over).
+  std::size_t joined = 0, cells_joined = 0;
+  while (cells_joined < per_cell_sets.size() && static_cast<long>(joined) < total_limit)
+    joined += per_cell_sets[cells_joined++].size();
+  sets.reserve(joined);
+  for (std::size_t c = 0; c < cells_joined; ++c) sets.insert(sets.end(), per_cell_sets[c].begin(), per_cell_sets[c].end());
   SortUniqueShuffle(&sets, options.max_proposals, options.seed + 1);
   return sets;
 }
@@ -203,6 +213,7 @@ std::vector<ContactSet> CombineSets(const std::vector<ContactSite>& sites, const
   const bool same = &first == &second;
   const CandidateFamily family =
       second.front().size == 2 ? CandidateFamily::kPairOfPairs : CandidateFamily::kPairAndTriple;
+  const std::vector<Eigen::Vector3d> centre = FingertipCentres(sites, hand);
   auto try_combine = [&](const ContactSet& a, const ContactSet& b) {
     if (a.size + b.size != options.fingers) return;
     ContactSet set;
@@ -211,9 +222,7 @@ std::vector<ContactSet> CombineSets(const std::vector<ContactSite>& sites, const
     for (int j = 0; j < b.size; ++j) {
       for (int i = 0; i < a.size; ++i) {
         if (a.site[i] == b.site[j]) return;
-        const Eigen::Vector3d ca = hand.FingertipCentre(sites[a.site[i]].p_OC, sites[a.site[i]].nhat_C);
-        const Eigen::Vector3d cb = hand.FingertipCentre(sites[b.site[j]].p_OC, sites[b.site[j]].nhat_C);
-        if (!CentresCompatible(ca, cb, hand)) return;
+        if (!CentresCompatible(centre[a.site[i]], centre[b.site[j]], hand)) return;
       }
       set.site[set.size++] = b.site[j];
     }
@@ -300,7 +309,8 @@ std::vector<ContactSet> MergeParallelPairs(const std::vector<ContactSite>& sites
   std::vector<ContactSet> sets;
   const double cos_loose = std::cos(options.proposal_tilt);
   const FacingSiteFinder far_site(sites, search_radius, cos_loose);
-  auto centre = [&](int i) { return hand.FingertipCentre(sites[i].p_OC, sites[i].nhat_C); };
+  const std::vector<Eigen::Vector3d> centres = FingertipCentres(sites, hand);
+  auto centre = [&](int i) -> const Eigen::Vector3d& { return centres[i]; };
   const long limit = 2 * options.max_proposals;
   const std::vector<std::array<int, 2>> oriented = OrientedPairs(pairs);
   for (std::size_t i = 0; i < oriented.size() && static_cast<long>(sets.size()) < limit; ++i) {
@@ -331,7 +341,8 @@ std::vector<ContactSet> ThreeAgainstOne(const std::vector<ContactSite>& sites, c
   std::vector<ContactSet> sets;
   const double cos_loose = std::cos(options.proposal_tilt);
   const FacingSiteFinder far_site(sites, search_radius, cos_loose);
-  auto centre = [&](int i) { return hand.FingertipCentre(sites[i].p_OC, sites[i].nhat_C); };
+  const std::vector<Eigen::Vector3d> centres = FingertipCentres(sites, hand);
+  auto centre = [&](int i) -> const Eigen::Vector3d& { return centres[i]; };
   // The near sites of three pairs on nearly parallel lines, within a hand's reach of each
   // other, press against one far site.
   const std::vector<std::array<int, 2>> oriented = OrientedPairs(pairs);

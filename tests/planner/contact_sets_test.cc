@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "planner/candidate_proposals.h"
 
@@ -84,6 +85,41 @@ TEST(ContactSetsTest, InterleaveTakesFromEachListAndKeepsTheFirstOfADuplicate) {
   std::vector<int> firsts;
   for (const ContactSet& s : mixed) firsts.push_back(s.site[0]);
   EXPECT_EQ(firsts, (std::vector<int>{0, 2, 6, 4}));
+}
+
+TEST(ContactSetsTest, InterleaveKeepsTheFirstOccurrenceOfEverySetAsAPlainSearchDoes) {
+  // Three lists of random 3-site sets over 12 sites (so most sets recur, within a list and
+  // across lists, and the hash table probes long runs), each list tagged by its family: the
+  // result must be the round-robin order with every later copy dropped, found here by a
+  // linear search through the sets kept so far.
+  std::mt19937_64 rng(7);
+  const CandidateFamily family[3] = {CandidateFamily::kConcurrent, CandidateFamily::kPairOfPairs,
+                                     CandidateFamily::kTwoAgainstOne};
+  std::vector<std::vector<ContactSet>> lists(3);
+  for (int l = 0; l < 3; ++l) {
+    for (int k = 0; k < 300 + 100 * l; ++k) {
+      ContactSet s;
+      s.site = {static_cast<int>(rng() % 12), static_cast<int>(rng() % 12), static_cast<int>(rng() % 12), -1, -1};
+      s.size = 3;
+      s.family = family[l];
+      lists[l].push_back(s);
+    }
+  }
+  std::vector<ContactSet> expected;
+  for (std::size_t i = 0; i < 500; ++i) {
+    for (const auto& l : lists) {
+      if (i >= l.size()) continue;
+      const bool seen = std::any_of(expected.begin(), expected.end(), [&](const ContactSet& e) { return e == l[i]; });
+      if (!seen) expected.push_back(l[i]);
+    }
+  }
+  const std::vector<ContactSet> mixed = internal::Interleave(lists);
+  ASSERT_EQ(mixed.size(), expected.size());
+  ASSERT_LT(mixed.size(), 1200u - 100u);  // of 1 200 drawn, some recurred
+  for (std::size_t k = 0; k < mixed.size(); ++k) {
+    EXPECT_EQ(mixed[k].site, expected[k].site) << "at " << k;
+    EXPECT_EQ(mixed[k].family, expected[k].family) << "at " << k;
+  }
 }
 
 /// Sites on the two faces x = ±30 mm of a slab, with their outward normals: a1, b1 and a2,
