@@ -79,7 +79,9 @@ Proposals ProposeCandidates(const PlacementContext& ctx, const ProposalSettings&
                              false, StiffnessModel::kFrictionless)
         .accepted;
   };
-  std::vector<std::vector<ContactSet>> families{ProposeConcurrentSets(ctx.sites, lines, hand, options)};
+  // Moved in, not listed in braces: an initializer list would copy the largest list.
+  std::vector<std::vector<ContactSet>> families;
+  families.push_back(ProposeConcurrentSets(ctx.sites, lines, hand, options));
   if (hand.fingers >= 3) {
     const std::vector<ContactSet> pairs = balanced_subsets(2);
     if (hand.fingers == 3) families.push_back(MergeParallelPairs(ctx.sites, pairs, hand, settings.spacing, options));
@@ -97,7 +99,10 @@ Proposals ProposeCandidates(const PlacementContext& ctx, const ProposalSettings&
     ProposalOptions loose = options;
     loose.proposal_tilt = std::max(options.proposal_tilt, std::atan(*hand.friction));
     loose.seed = settings.seed + 17;
-    out.frictional = Interleave({ProposeConcurrentSets(ctx.sites, lines, hand, loose), out.frictionless});
+    std::vector<std::vector<ContactSet>> lists;
+    lists.push_back(ProposeConcurrentSets(ctx.sites, lines, hand, loose));
+    lists.push_back(out.frictionless);
+    out.frictional = Interleave(lists);
   }
   return out;
 }
