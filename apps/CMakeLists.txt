@@ -31,6 +31,9 @@ add_library(grasp::tools ALIAS grasp_tools)
 target_link_libraries(grasp_tools PUBLIC grasp::io CLI11::CLI11)
 # assimp's assert handler, replaced in each executable that links this (assimp_assert.cc).
 add_library(grasp_assimp_assert OBJECT assimp_assert.cc)
+# The heap policy of a planning process (process_heap.h), for executables only.
+add_library(grasp_process_heap OBJECT process_heap.cc)
+target_include_directories(grasp_process_heap PUBLIC ${PROJECT_SOURCE_DIR})
 
 add_executable(grasp-stability grasp_stability_main.cc)
 target_link_libraries(grasp-stability PRIVATE grasp::tools grasp_assimp_assert)
@@ -39,10 +42,10 @@ add_executable(grasp-inspect grasp_inspect_main.cc)
 target_link_libraries(grasp-inspect PRIVATE grasp::tools grasp_assimp_assert)
 
 add_executable(grasp-plan grasp_plan_main.cc)
-target_link_libraries(grasp-plan PRIVATE grasp::tools grasp_assimp_assert)
+target_link_libraries(grasp-plan PRIVATE grasp::tools grasp_assimp_assert grasp_process_heap)
 
 add_executable(grasp-report grasp_report_main.cc)
 target_link_libraries(grasp-report PRIVATE grasp::tools grasp_assimp_assert)
 
 add_executable(grasp-bench grasp_bench_main.cc)
-target_link_libraries(grasp-bench PRIVATE grasp::tools grasp_assimp_assert)
+target_link_libraries(grasp-bench PRIVATE grasp::tools grasp_assimp_assert grasp_process_heap)

@@ -18,6 +18,7 @@
 #include "apps/file_io.h"
 #include "apps/isolated_import.h"
 #include "apps/plan_json.h"
+#include "apps/process_heap.h"
 #include "apps/plan_options.h"
 #include "apps/plan_scene.h"
 #include "apps/report_html.h"
@@ -110,6 +111,7 @@ std::string SceneFormatFor(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  grasp::io::ConfigureProcessHeap();  // first: before any allocation worth the name, any thread
   using grasp::planner::HandModel;
   CLI::App app{"Ranked, collision-free grasps of an object mesh for a multifingered hand: contact sets "
                "in frictionless equilibrium, ranked by the smallest eigenvalue of the frictionless grasp "

@@ -13,4 +13,4 @@ target_compile_definitions(planner_benchmark PRIVATE GRASP_SHARED_MESHES="${PROJ
 # The floor of issue 17 (bench/floor_bench.py): an OBJ read and an RSS tree, in a process of its own.
 add_executable(mesh_floor mesh_floor.cc)
 target_include_directories(mesh_floor PRIVATE ${TINYOBJLOADER_INCLUDE_DIR})
-target_link_libraries(mesh_floor PRIVATE fcl ccd)
+target_link_libraries(mesh_floor PRIVATE fcl ccd grasp_process_heap)

@@ -4,9 +4,11 @@ mesh_floor (an OBJ read with tinyobjloader + FCL's BVHModel<RSS> build, nothing 
 planner) and grasp-plan with each binary given, on each mesh and finger count. Reports the
 median wall time of each and the median of the per-round ratios to the floor (paired, so a
 slow moment of this shared machine lands on both), and each one's peak resident memory.
+With --floor-heap, each round also runs `mesh_floor --process-heap` (the floor under the heap
+policy grasp-plan sets for itself, apps/process_heap.h) and reports the ratios to it as well.
 
 Usage (from the project root, after scripts/build.sh):
-  bench/floor_bench.py [--rounds N] [--fingers 3 4] [--plan NAME=BINARY ...] MESH.obj ...
+  bench/floor_bench.py [--rounds N] [--fingers 3 4] [--floor-heap] [--plan NAME=BINARY ...] MESH.obj ...
 Default: 7 rounds, 3 and 4 fingers, build/apps/grasp-plan as "plan".
 """
 import argparse
@@ -37,27 +39,37 @@ def main():
     parser.add_argument("--fingers", type=int, nargs="+", default=[3, 4])
     parser.add_argument("--floor", default="build/bench/mesh_floor")
     parser.add_argument("--plan", action="append", default=[], metavar="NAME=BINARY")
+    parser.add_argument("--floor-heap", action="store_true", help="also the floor under grasp-plan's heap policy")
     args = parser.parse_args()
     plans = [p.split("=", 1) for p in args.plan] or [["plan", "build/apps/grasp-plan"]]
     out = os.path.join(tempfile.mkdtemp(prefix="floor_bench_"), "plan.json")
-    print("| mesh | fingers | floor | " + " | ".join(f"{n} | {n} / floor | {n} peak" for n, _ in plans) + " |")
-    print("|---|---|---|" + "---|---|---|" * len(plans))
+    floors = [("floor", [args.floor])] + ([("floor-heap", [args.floor, "--process-heap"])] if args.floor_heap else [])
+    print("| mesh | fingers | " + " | ".join(f"{f}" for f, _ in floors) + " | "
+          + " | ".join(" | ".join([n] + [f"{n} / {f}" for f, _ in floors] + [f"{n} peak"]) for n, _ in plans) + " |")
+    print("|---|---|" + "---|" * len(floors) + ("---|" * (len(floors) + 2)) * len(plans))
     for mesh in args.meshes:
         for fingers in args.fingers:
-            floor, walls, ratios, peaks = [], {n: [] for n, _ in plans}, {n: [] for n, _ in plans}, {n: 0.0 for n, _ in plans}
+            floor = {f: [] for f, _ in floors}
+            walls = {n: [] for n, _ in plans}
+            ratios = {(n, f): [] for n, _ in plans for f, _ in floors}
+            peaks = {n: 0.0 for n, _ in plans}
             for _ in range(args.rounds):
-                f, _ = run([args.floor, mesh])
-                floor.append(f)
+                this_round = {}
+                for name, command in floors:
+                    this_round[name], _ = run(command + [mesh])
+                    floor[name].append(this_round[name])
                 for name, binary in plans:
                     w, peak = run([binary, mesh, "--fingers", str(fingers), "-o", out])
                     walls[name].append(w)
-                    ratios[name].append(w / f)
+                    for f, _ in floors:
+                        ratios[(name, f)].append(w / this_round[f])
                     peaks[name] = max(peaks[name], peak)
-            cells = [f"{1000 * statistics.median(walls[n]):.0f} ms | {statistics.median(ratios[n]):.2f}× | "
-                     f"{peaks[n]:.0f} MiB" for n, _ in plans]
-            print(f"| {os.path.basename(mesh)} | {fingers} | {1000 * statistics.median(floor):.0f} ms | "
+            cells = [" | ".join([f"{1000 * statistics.median(walls[n]):.0f} ms"]
+                                + [f"{statistics.median(ratios[(n, f)]):.2f}×" for f, _ in floors]
+                                + [f"{peaks[n]:.0f} MiB"]) for n, _ in plans]
+            print(f"| {os.path.basename(mesh)} | {fingers} | "
+                  + " | ".join(f"{1000 * statistics.median(floor[f]):.0f} ms" for f, _ in floors) + " | "
                   + " | ".join(cells) + " |", flush=True)
-
 
 if __name__ == "__main__":
     main()
