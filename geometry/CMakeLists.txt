@@ -15,5 +15,5 @@ add_library(grasp_geometry
 add_library(grasp::geometry ALIAS grasp_geometry)
 target_include_directories(grasp_geometry PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/grasp_planner> $<INSTALL_INTERFACE:include>)
 set_target_properties(grasp_geometry PROPERTIES EXPORT_NAME geometry)
-target_link_libraries(grasp_geometry PUBLIC Eigen3::Eigen PRIVATE assimp::assimp fcl ccd)
+target_link_libraries(grasp_geometry PUBLIC Eigen3::Eigen PRIVATE assimp::assimp fcl ccd OpenMP::OpenMP_CXX)
 target_include_directories(grasp_geometry PRIVATE ${TINYOBJLOADER_INCLUDE_DIR})

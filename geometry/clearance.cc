@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
@@ -32,72 +34,210 @@ fcl::Transform3d At(const Eigen::Vector3d& p) {
 
 }  // namespace
 
+/// The object's RSS tree, for a large mesh in parts: its triangles split in space into
+/// kParts groups (by the median of their centroids along the longest side of their box,
+/// recursively), each with a BVHModel of its own, built in parallel (OpenMP tasks). FCL's
+/// build is serial and was most of preparing a 1M-triangle mesh (4-5 s of 6-7). A query
+/// visits every part; its answer is a single tree's, since distances and hits are decided
+/// triangle by triangle and each triangle is in one part (plans compared, BENCHMARKS.md
+/// issue 17; clearance_test.cc). A mesh under kMinTrianglesToSplit stays one tree: at 16k
+/// triangles four parts made the fingertip and link queries 1.2× and 1.9× slower and saved
+/// nothing (the surface tools, built beside the tree, take as long).
 struct ClearanceChecker::Fcl {
-  std::shared_ptr<ObjectBvh> bvh;  // in O: every query's pose is in O
-  // The object as an OBBRSS tree, built on the first query of a link mesh (BodyBvh).
+  static constexpr int kParts = 4;
+  static constexpr Eigen::Index kMinTrianglesToSplit = 100000;
+
+  struct Part {
+    std::shared_ptr<ObjectBvh> bvh;  // in O: every query's pose is in O
+    std::vector<int> faces;          // the mesh's face index of each of its triangles, ascending
+    std::vector<int> vertices;       // the mesh's vertex index of each of its vertices
+  };
+  std::vector<Part> parts;
+  int num_faces{0};
+  int num_vertices{0};
+  // The object as one OBBRSS tree of the whole mesh in its own face order, built on the
+  // first query of a link mesh (BodyBvh).
   std::once_flag body_tree_once;
   std::shared_ptr<BodyBvh> body_tree;
   fcl::Sphered point{0.0};
 
-  Placed Object() const { return {bvh.get(), fcl::Transform3d::Identity()}; }
-  /// The object's tree to collide `body` with: the RSS tree, or for a link mesh the OBBRSS one.
-  Placed TargetFor(const CollisionShape& body) {
-    if (body.kind() != CollisionShape::Kind::kMesh) return Object();
+  /// `faces` split in space into `count` groups of about equal size, appended to `groups`.
+  static void Split(const Eigen::MatrixX3d& centroid, std::vector<int> faces, int count,
+                    std::vector<std::vector<int>>* groups) {
+    if (count <= 1) {
+      groups->push_back(std::move(faces));
+      return;
+    }
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const int f : faces) {
+      lo = lo.cwiseMin(centroid.row(f).transpose());
+      hi = hi.cwiseMax(centroid.row(f).transpose());
+    }
+    Eigen::Index axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    const auto half = static_cast<std::ptrdiff_t>(faces.size() * static_cast<std::size_t>(count / 2) /
+                                                  static_cast<std::size_t>(count));
+    // Ties by face index: the split does not depend on the library's nth_element.
+    std::nth_element(faces.begin(), faces.begin() + half, faces.end(), [&](int a, int b) {
+      return centroid(a, axis) < centroid(b, axis) || (centroid(a, axis) == centroid(b, axis) && a < b);
+    });
+    std::vector<int> upper(faces.begin() + half, faces.end());
+    faces.resize(static_cast<std::size_t>(half));
+    Split(centroid, std::move(faces), count / 2, groups);
+    Split(centroid, std::move(upper), count - count / 2, groups);
+  }
+
+  /// The tree of a group of faces, over its own vertices, in the mesh's face order.
+  static Part Build(const TriangleMesh& mesh, std::vector<int> faces) {
+    Part part;
+    std::sort(faces.begin(), faces.end());
+    std::vector<int> local(static_cast<std::size_t>(mesh.num_vertices()), -1);
+    std::vector<fcl::Vector3d> vertices;
+    std::vector<fcl::Triangle> triangles;
+    triangles.reserve(faces.size());
+    for (const int f : faces) {
+      int corner[3];
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.F(f, k);
+        if (local[v] < 0) {
+          local[v] = static_cast<int>(part.vertices.size());
+          part.vertices.push_back(v);
+          vertices.emplace_back(mesh.V.row(v).transpose());
+        }
+        corner[k] = local[v];
+      }
+      triangles.emplace_back(corner[0], corner[1], corner[2]);
+    }
+    part.bvh = BuildBvh<ObjectBvh>(vertices, triangles);
+    part.faces = std::move(faces);
+    return part;
+  }
+
+  explicit Fcl(const TriangleMesh& mesh)
+      : num_faces(static_cast<int>(mesh.num_faces())), num_vertices(static_cast<int>(mesh.num_vertices())) {
+    point.computeLocalAABB();
+    if (mesh.num_faces() < kMinTrianglesToSplit) {
+      Part whole;
+      whole.bvh = BuildBvh<ObjectBvh>(mesh);
+      parts.push_back(std::move(whole));  // faces and vertices are the mesh's own, in order
+      return;
+    }
+    std::vector<std::vector<int>> groups;
+    {
+      Eigen::MatrixX3d centroid(mesh.num_faces(), 3);  // freed before the trees are built
+      for (Eigen::Index f = 0; f < mesh.num_faces(); ++f)
+        centroid.row(f) = (mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2))) / 3.0;
+      std::vector<int> all(static_cast<std::size_t>(mesh.num_faces()));
+      for (std::size_t f = 0; f < all.size(); ++f) all[f] = static_cast<int>(f);
+      Split(centroid, std::move(all), kParts, &groups);
+    }
+    parts.resize(groups.size());
+    // Tasks: inside a parallel region (ObjectModel's) the team's idle threads take them;
+    // outside one they run in turn. An exception must not leave a task: each keeps its own.
+    // Named shared: a task would otherwise get its own copies of these locals (and of the
+    // mesh), as firstprivate.
+    std::vector<std::exception_ptr> failure(groups.size());
+#pragma omp taskloop grainsize(1) shared(mesh, groups, failure)
+    for (std::size_t k = 0; k < groups.size(); ++k) {
+      try {
+        parts[k] = Build(mesh, std::move(groups[k]));
+      } catch (...) {
+        failure[k] = std::current_exception();
+      }
+    }
+    for (const std::exception_ptr& e : failure)
+      if (e) std::rethrow_exception(e);
+  }
+
+  /// The smallest distance from the point sphere at X to the object, or `bound` if none is
+  /// nearer: FCL keeps the result's preset distance and prunes what is farther, so each part
+  /// after the first starts from the best so far.
+  double Distance(const fcl::Transform3d& X, double bound) const {
+    fcl::DistanceRequestd request;
+    fcl::DistanceResultd result;
+    result.min_distance = bound;
+    for (const Part& part : parts) fcl::distance(&point, X, part.bvh.get(), fcl::Transform3d::Identity(), request, result);
+    return result.min_distance;
+  }
+
+  bool Hits(const Placed& shape) const {
+    for (const Part& part : parts)
+      if (Collide(shape, {part.bvh.get(), fcl::Transform3d::Identity()})) return true;
+    return false;
+  }
+
+  /// The object's tree to collide a link mesh with: OBBRSS, of the whole mesh in its order.
+  Placed BodyTree() {
     std::call_once(body_tree_once, [this] {
-      body_tree = BuildBvh<BodyBvh>(std::vector<fcl::Vector3d>(bvh->vertices, bvh->vertices + bvh->num_vertices),
-                                    std::vector<fcl::Triangle>(bvh->tri_indices, bvh->tri_indices + bvh->num_tris));
+      std::vector<fcl::Vector3d> vertices(static_cast<std::size_t>(num_vertices));
+      std::vector<fcl::Triangle> triangles(static_cast<std::size_t>(num_faces));
+      for (const Part& part : parts) {
+        const ObjectBvh& bvh = *part.bvh;
+        auto vertex = [&](std::size_t v) { return part.vertices.empty() ? static_cast<int>(v) : part.vertices[v]; };
+        for (int v = 0; v < bvh.num_vertices; ++v) vertices[vertex(v)] = bvh.vertices[v];
+        for (int t = 0; t < bvh.num_tris; ++t) {
+          const fcl::Triangle& local = bvh.tri_indices[t];
+          triangles[part.faces.empty() ? t : part.faces[t]] =
+              fcl::Triangle(vertex(local[0]), vertex(local[1]), vertex(local[2]));
+        }
+      }
+      body_tree = BuildBvh<BodyBvh>(vertices, triangles);
     });
     return {body_tree.get(), fcl::Transform3d::Identity()};
   }
 };
 
-ClearanceChecker::ClearanceChecker(const TriangleMesh& mesh) : fcl_(std::make_unique<Fcl>()) {
-  fcl_->bvh = BuildBvh<ObjectBvh>(mesh);
-  fcl_->point.computeLocalAABB();
-}
+ClearanceChecker::ClearanceChecker(const TriangleMesh& mesh) : fcl_(std::make_unique<Fcl>(mesh)) {}
 
 ClearanceChecker::~ClearanceChecker() = default;
 
 double ClearanceChecker::DistanceToSurface(const Eigen::Vector3d& p) const {
-  fcl::DistanceRequestd request;
-  fcl::DistanceResultd result;
-  fcl::distance(&fcl_->point, At(p), fcl_->bvh.get(), fcl::Transform3d::Identity(), request, result);
-  return result.min_distance;
+  return fcl_->Distance(At(p), std::numeric_limits<double>::max());
 }
 
 bool ClearanceChecker::FingertipPenetrates(const Eigen::Vector3d& p_OC, const Eigen::Vector3d& nhat, double r,
                                            double delta) const {
   const double bound = r - delta;
   if (!(bound > 0.0)) return false;  // a tip no larger than the tolerance cannot penetrate beyond it
-  fcl::DistanceRequestd request;
-  fcl::DistanceResultd result;
   // FCL keeps a preset result and prunes every bounding volume at least this far away; the
   // result only drops below the bound if some triangle is closer (checked against brute
   // force in clearance_test.cc, and on the 36 YCB meshes: no disagreement in 18000 queries).
-  result.min_distance = bound;
-  fcl::distance(&fcl_->point, At(p_OC + r * nhat), fcl_->bvh.get(), fcl::Transform3d::Identity(), request, result);
-  return result.min_distance < bound;
+  return fcl_->Distance(At(p_OC + r * nhat), bound) < bound;
 }
 
 bool ClearanceChecker::LinkHits(const Eigen::Vector3d& c_O, const Eigen::Vector3d& approach, double radius,
                                 double length) const {
   const Eigen::Vector3d end = c_O + length * approach;
   const fcl::Capsuled capsule(radius, length);
-  return Collide({&capsule, CapsulePose(c_O, end)}, fcl_->Object());
+  return fcl_->Hits({&capsule, CapsulePose(c_O, end)});
 }
 
 bool ClearanceChecker::BodyHits(const CollisionShape& body, const Eigen::Isometry3d& X_OS) const {
-  return Collide({body.impl().fcl.get(), ToFcl(X_OS)}, fcl_->TargetFor(body));
+  const Placed placed{body.impl().fcl.get(), ToFcl(X_OS)};
+  return body.kind() == CollisionShape::Kind::kMesh ? Collide(placed, fcl_->BodyTree()) : fcl_->Hits(placed);
 }
 
 std::vector<Eigen::Vector3d> ClearanceChecker::BodyContacts(const CollisionShape& body, const Eigen::Isometry3d& X_OS,
                                                               int max_contacts) const {
-  const Placed target = fcl_->TargetFor(body);
-  fcl::CollisionRequestd request(static_cast<std::size_t>(std::max(1, max_contacts)), /*enable_contact=*/true);
-  fcl::CollisionResultd result;
-  fcl::collide(body.impl().fcl.get(), ToFcl(X_OS), target.geometry, target.X, request, result);
+  // A link mesh collides with the whole OBBRSS tree; a primitive with each part in turn, up
+  // to the count in all (for a mesh left whole, the one tree, as before the parts).
+  const std::size_t limit = static_cast<std::size_t>(std::max(1, max_contacts));
+  const Placed placed{body.impl().fcl.get(), ToFcl(X_OS)};
   std::vector<Eigen::Vector3d> points;
-  for (std::size_t i = 0; i < result.numContacts(); ++i) points.push_back(result.getContact(i).pos);
+  auto collect = [&](const Placed& target) {
+    fcl::CollisionRequestd request(limit - points.size(), /*enable_contact=*/true);
+    fcl::CollisionResultd result;
+    fcl::collide(placed.geometry, placed.X, target.geometry, target.X, request, result);
+    for (std::size_t i = 0; i < result.numContacts(); ++i) points.push_back(result.getContact(i).pos);
+  };
+  if (body.kind() == CollisionShape::Kind::kMesh) {
+    collect(fcl_->BodyTree());
+  } else {
+    for (const Fcl::Part& part : fcl_->parts) {
+      if (points.size() >= limit) break;
+      collect({part.bvh.get(), fcl::Transform3d::Identity()});
+    }
+  }
   return points;
 }
 

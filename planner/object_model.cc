@@ -58,19 +58,15 @@ ObjectModel::ObjectModel(const geometry::TriangleMesh& input, const ObjectOption
   t.report = geometry::OrientAndValidate(&t.mesh);
   t.smallest_extent = SmallestPrincipalExtent(t.mesh);
   if (t.mesh.num_faces() > 0 && t.report.surface_area > 0) {
-    // The FCL BVH is built on one thread while the surface tools are built on another: the
-    // two are independent and of similar cost. An exception must not leave an OpenMP
-    // region: each section keeps its own and the first is rethrown after the region.
+    // The surface tools are built in one task while the FCL tree is built (a large mesh's in
+    // parts, ClearanceChecker's own tasks): the team's threads take whichever waits. The two
+    // are independent and of similar cost. An exception must not leave a task: each keeps
+    // its own, and the first is rethrown after the region.
     std::exception_ptr failure[2];
-#pragma omp parallel sections
+#pragma omp parallel
+#pragma omp single
     {
-#pragma omp section
-      try {
-        t.clearance.emplace(t.mesh);
-      } catch (...) {
-        failure[0] = std::current_exception();
-      }
-#pragma omp section
+#pragma omp task
       try {
         t.query.emplace(t.mesh);
         t.curvature.emplace(t.mesh);
@@ -81,6 +77,11 @@ ObjectModel::ObjectModel(const geometry::TriangleMesh& input, const ObjectOption
         }
       } catch (...) {
         failure[1] = std::current_exception();
+      }
+      try {
+        t.clearance.emplace(t.mesh);
+      } catch (...) {
+        failure[0] = std::current_exception();
       }
     }
     for (const std::exception_ptr& e : failure)

@@ -193,6 +193,56 @@ TEST(ClearanceTest, LinkMeshAgreesWithItsPrimitive) {
   }
 }
 
+// A mesh of 100k triangles or more is checked in parts (one tree per quarter, built in
+// parallel): every query must still answer as brute force over all triangles, and a body's
+// contacts must be found whichever part they lie in.
+TEST(ClearanceTest, ALargeMeshInPartsAnswersAsBruteForce) {
+  TriangleMesh torus = testing::MakeTorus(0.05, 0.02, 400, 150);  // 120 000 triangles
+  OrientAndValidate(&torus);
+  ASSERT_GE(torus.num_faces(), 100000);
+  const ClearanceChecker checker(torus);
+  const CurvatureEstimator curvature(torus);
+  int checked = 0, penetrating = 0;
+  for (const auto& s : SampleSurfaceUniform(torus, 80, 12)) {
+    const Vector3d n = curvature.At(s.p_OS).nhat;
+    for (double r : {0.005, 0.02, 0.04}) {
+      const double brute = BruteDistance(torus, s.p_OS + r * n);
+      EXPECT_NEAR(checker.DistanceToSurface(s.p_OS + r * n), brute, 1e-9);
+      if (std::abs(brute - (r - 1e-4)) < 1e-9) continue;
+      EXPECT_EQ(checker.FingertipPenetrates(s.p_OS, n, r, 1e-4), brute < r - 1e-4);
+      ++checked;
+      penetrating += brute < r - 1e-4;
+    }
+  }
+  EXPECT_GT(checked, 200);
+  EXPECT_GT(penetrating, 5);  // tips in the hole reach across it
+  std::mt19937_64 rng(13);
+  std::normal_distribution<double> g(0, 1);
+  const CollisionShape box = CollisionShape::Box(Vector3d(0.03, 0.012, 0.05));
+  const CollisionShape box_mesh = CollisionShape::Mesh(testing::MakeBox(Vector3d(0.015, 0.006, 0.025)));
+  int hits = 0, links = 0;
+  for (int i = 0; i < 60; ++i) {
+    const Vector3d c = 0.05 * Vector3d(g(rng), g(rng), 0.4 * g(rng));
+    const Vector3d approach = Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const double brute = BruteSegmentDistance(torus, c, c + 0.05 * approach);
+    if (std::abs(brute - 0.006) > 1e-6) {
+      EXPECT_EQ(checker.LinkHits(c, approach, 0.006, 0.05), brute < 0.006) << "distance " << brute;
+      links += brute < 0.006;
+    }
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+    X.translation() = c;
+    const bool hit = checker.BodyHits(box, X);
+    EXPECT_EQ(!checker.BodyContacts(box, X, 4).empty(), hit) << i;
+    EXPECT_LE(checker.BodyContacts(box, X, 4).size(), 4u) << i;
+    EXPECT_EQ(checker.BodyHits(box_mesh, X), hit) << i;
+    hits += hit;
+  }
+  EXPECT_GT(links, 5);
+  EXPECT_GT(hits, 5);
+  EXPECT_LT(hits, 55);
+}
+
 TEST(ClearanceTest, SupportPlaneMatchesItsHalfSpace) {
   const SupportPlane table(Vector3d(0, 0, 1), 0.01);  // z ≤ 0.01 is the table
   std::mt19937_64 rng(6);

@@ -47,6 +47,21 @@ TEST(ObjectModelTest, AMovedObjectStillPlans) {
   EXPECT_EQ(before.grasps.front().ranking_value, after.grasps.front().ranking_value);
 }
 
+TEST(ObjectModelTest, ALargeMeshIsPreparedWithItsTreeInParts) {
+  // 120 000 triangles: the clearance tree is built in parts, as tasks beside the surface
+  // tools (scripts/test-tsan.sh runs this under ThreadSanitizer). The torus (R 50 mm, r 20 mm)
+  // is 30 mm from its centre and 20 mm from each point of its core circle, which crosses
+  // every quarter: the queries see every part.
+  const ObjectModel object(geometry::testing::MakeTorus(0.05, 0.02, 400, 150));
+  ASSERT_TRUE(object.plannable());
+  EXPECT_NEAR(object.clearance().DistanceToSurface(Vector3d::Zero()), 0.03, 1e-4);
+  for (const Vector3d& on_ring : {Vector3d(0.05, 0, 0), Vector3d(-0.05, 0, 0), Vector3d(0, 0.05, 0),
+                                  Vector3d(0, -0.05, 0)})
+    EXPECT_NEAR(object.clearance().DistanceToSurface(on_ring), 0.02, 1e-4) << on_ring.transpose();
+  EXPECT_FALSE(object.clearance().FingertipPenetrates(Vector3d(0.07, 0, 0), Vector3d::UnitX(), 0.01, 1e-4));
+  EXPECT_TRUE(object.clearance().FingertipPenetrates(Vector3d(0.03, 0, 0), -Vector3d::UnitX(), 0.04, 1e-4));
+}
+
 TEST(ObjectModelTest, RefusesANonPositiveEdgeLimit) {
   ObjectOptions options;
   options.max_mean_edge = 0;
