@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -192,7 +193,15 @@ bool RunMeshesInChildren(const std::vector<MeshJob>& jobs, const BenchSettings& 
       }
       std::vector<pollfd> polls;
       for (const Running& r : running) polls.push_back({r.fd, POLLIN, 0});
-      const int ready = poll(polls.data(), polls.size(), 200);
+      // Wake at the earliest mesh deadline (a child may finish well within the 200 ms tick,
+      // and a mesh timeout shorter than it must still end the child in time).
+      int wait_ms = 200;
+      if (settings.mesh_timeout > 0)
+        for (const Running& r : running)
+          if (!r.timed_out)
+            wait_ms = std::min(wait_ms, std::max(0, static_cast<int>(std::ceil(
+                                                       1000 * (settings.mesh_timeout - SecondsSince(r.start))))));
+      const int ready = poll(polls.data(), polls.size(), wait_ms);
       if (ready < 0 && errno != EINTR) throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
       for (std::size_t i = running.size(); i-- > 0;) {
         Running& r = running[i];
