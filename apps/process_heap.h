@@ -11,18 +11,20 @@ inline constexpr long kReservedHeapBytes = 32L << 20;
 
 /// Sets glibc's allocator for one planning run; call it first in main(), before any thread
 /// starts:
-///  - every block comes from the heap (M_MMAP_THRESHOLD 256 MiB) of one arena for all
-///    threads (M_ARENA_MAX 1), and nothing is given back to the kernel while the process runs
-///    (M_TRIM_THRESHOLD 1 GiB, M_TOP_PAD kReservedHeapBytes): what one stage frees the next
-///    reuses, instead of returning it and faulting it in again;
+///  - blocks under 32 MiB come from the heap, and the heap keeps up to 64 MiB of free memory
+///    at its top (M_MMAP_THRESHOLD, M_TRIM_THRESHOLD, M_TOP_PAD): what one stage frees the
+///    next reuses, instead of giving it back and faulting it in again (glibc maps blocks
+///    from 128 KiB at first);
 ///  - the first kReservedHeapBytes of the heap are reserved at once and advised for
 ///    transparent huge pages (madvise MADV_HUGEPAGE), so that where the kernel's THP mode is
-///    "madvise" (Debian's default) the kernel maps 2 MiB at a fault instead of 4 KiB.
-/// A small-page fault costs about 15 µs on the project's virtual machines (BENCHMARKS.md,
-/// issue 17), and a 16k-triangle plan touches about 26 MB: this took a quarter of a plan's
-/// wall time. It changes no result. Memory the heap does not touch stays unallocated; a
-/// huge page rounds the resident size of what it does touch up to 2 MiB. Under a sanitizer
-/// (its own allocator) it does nothing. Returns whether the huge-page advice was taken.
+///    "madvise" (Debian's default) a fault maps 2 MiB instead of 4 KiB.
+/// Threads other than the main one keep arenas of their own (one arena for all made the
+/// site stage's allocations contend for its lock). A small-page fault costs about 15 µs on
+/// the project's virtual machines and a 16k-triangle plan touches about 26 MB; plans ran
+/// 15-20 % faster (BENCHMARKS.md, issue 17), with the same results. Memory no block uses
+/// stays unallocated; a huge page rounds the resident size of what is used up to 2 MiB
+/// (16k plans: +1 MiB of peak). Under a sanitizer (its own allocator) it does nothing.
+/// Returns whether the huge-page advice was taken.
 bool ConfigureProcessHeap();
 
 }  // namespace grasp::io

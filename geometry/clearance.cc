@@ -49,8 +49,10 @@ struct ClearanceChecker::Fcl {
 
   struct Part {
     std::shared_ptr<ObjectBvh> bvh;  // in O: every query's pose is in O
-    std::vector<int> faces;          // the mesh's face index of each of its triangles, ascending
-    std::vector<int> vertices;       // the mesh's vertex index of each of its vertices
+    // The mesh's face index of each of its triangles (ascending) and vertex index of each of
+    // its vertices; both empty for a mesh left whole, whose tree holds them in the mesh's order.
+    std::vector<int> faces;
+    std::vector<int> vertices;
   };
   std::vector<Part> parts;
   int num_faces{0};
@@ -119,7 +121,7 @@ struct ClearanceChecker::Fcl {
     if (mesh.num_faces() < kMinTrianglesToSplit) {
       Part whole;
       whole.bvh = BuildBvh<ObjectBvh>(mesh);
-      parts.push_back(std::move(whole));  // faces and vertices are the mesh's own, in order
+      parts.push_back(std::move(whole));
       return;
     }
     std::vector<std::vector<int>> groups;
