@@ -313,7 +313,13 @@ std::vector<ContactSet> MergeParallelPairs(const std::vector<ContactSite>& sites
   auto centre = [&](int i) -> const Eigen::Vector3d& { return centres[i]; };
   const long limit = 2 * options.max_proposals;
   const std::vector<std::array<int, 2>> oriented = OrientedPairs(pairs);
-  for (std::size_t i = 0; i < oriented.size() && static_cast<long>(sets.size()) < limit; ++i) {
+  // Each first pair fills its own list, in parallel (all pairs against all: 60 ms of serial
+  // time on a box, whose flat faces give hundreds of pairs), and the lists are joined in
+  // order up to the limit, so the result does not depend on the thread count.
+  std::vector<std::vector<ContactSet>> per_pair(oriented.size());
+#pragma omp parallel for schedule(dynamic, 8)
+  for (std::size_t i = 0; i < oriented.size(); ++i) {
+    std::vector<ContactSet>& found = per_pair[i];
     const auto [a1, b1] = oriented[i];
     for (std::size_t j = i + 1; j < oriented.size(); ++j) {
       const auto [a2, b2] = oriented[j];
@@ -329,9 +335,13 @@ std::vector<ContactSet> MergeParallelPairs(const std::vector<ContactSite>& sites
       for (int k = 2; k > 0 && set.site[k - 1] > set.site[k]; --k) std::swap(set.site[k - 1], set.site[k]);
       set.size = 3;
       set.family = CandidateFamily::kTwoAgainstOne;
-      sets.push_back(set);
+      found.push_back(set);
     }
   }
+  std::size_t joined = 0, pairs_joined = 0;
+  while (pairs_joined < per_pair.size() && static_cast<long>(joined) < limit) joined += per_pair[pairs_joined++].size();
+  sets.reserve(joined);
+  for (std::size_t i = 0; i < pairs_joined; ++i) sets.insert(sets.end(), per_pair[i].begin(), per_pair[i].end());
   SortUniqueShuffle(&sets, options.max_proposals, options.seed + 4);
   return sets;
 }
