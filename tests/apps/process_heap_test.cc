@@ -14,11 +14,16 @@
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define GRASP_TEST_UNDER_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define GRASP_TEST_UNDER_SANITIZER 1
+#endif
 #endif
 
 namespace grasp::io {
 namespace {
 
+#ifndef GRASP_TEST_UNDER_SANITIZER
 /// Bytes in mmapped blocks, and in the main heap, as glibc counts them.
 std::size_t MappedBytes() { return mallinfo2().hblkhd; }
 std::size_t HeapBytes() { return mallinfo2().arena; }
@@ -34,6 +39,7 @@ long AdvisedKilobytes() {
   }
   return advised;
 }
+#endif
 
 TEST(ProcessHeapTest, SmallBlocksComeFromAnAdvisedHeapAndLargeOnesAreMapped) {
 #ifdef GRASP_TEST_UNDER_SANITIZER
