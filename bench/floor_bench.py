@@ -71,5 +71,6 @@ def main():
                   + " | ".join(f"{1000 * statistics.median(floor[f]):.0f} ms" for f, _ in floors) + " | "
                   + " | ".join(cells) + " |", flush=True)
 
+
 if __name__ == "__main__":
     main()

@@ -37,6 +37,17 @@ void SortUniqueShuffle(std::vector<ContactSet>* sets, long max_sets, std::uint64
   if (static_cast<long>(sets->size()) > max_sets) sets->resize(max_sets);
 }
 
+/// The lists joined in order into one allocation, stopping before the first list that
+/// starts at or past `limit` sets (so the last one joined may overshoot it).
+std::vector<ContactSet> JoinUpTo(const std::vector<std::vector<ContactSet>>& lists, long limit) {
+  std::size_t total = 0, count = 0;
+  while (count < lists.size() && static_cast<long>(total) < limit) total += lists[count++].size();
+  std::vector<ContactSet> joined;
+  joined.reserve(total);
+  for (std::size_t k = 0; k < count; ++k) joined.insert(joined.end(), lists[k].begin(), lists[k].end());
+  return joined;
+}
+
 /// The fingertip centre at each site (m, in O), index-aligned: computed once per site, not
 /// once per set that uses it.
 std::vector<Eigen::Vector3d> FingertipCentres(const std::vector<ContactSite>& sites, const HandModel& hand) {
@@ -194,13 +205,8 @@ std::vector<ContactSet> ProposeConcurrentSets(const std::vector<ContactSite>& si
     };
     recurse(recurse, 0, 0);
   }
-  // The cells joined in order, until the limit is reached, into one allocation (growing
-  // it cell by cell copied and faulted in fresh pages several times over).
-  std::size_t joined = 0, cells_joined = 0;
-  while (cells_joined < per_cell_sets.size() && static_cast<long>(joined) < total_limit)
-    joined += per_cell_sets[cells_joined++].size();
-  sets.reserve(joined);
-  for (std::size_t c = 0; c < cells_joined; ++c) sets.insert(sets.end(), per_cell_sets[c].begin(), per_cell_sets[c].end());
+  // One allocation (growing it cell by cell copied and faulted in fresh pages several times).
+  sets = JoinUpTo(per_cell_sets, total_limit);
   SortUniqueShuffle(&sets, options.max_proposals, options.seed + 1);
   return sets;
 }
@@ -309,8 +315,7 @@ std::vector<ContactSet> MergeParallelPairs(const std::vector<ContactSite>& sites
   std::vector<ContactSet> sets;
   const double cos_loose = std::cos(options.proposal_tilt);
   const FacingSiteFinder far_site(sites, search_radius, cos_loose);
-  const std::vector<Eigen::Vector3d> centres = FingertipCentres(sites, hand);
-  auto centre = [&](int i) -> const Eigen::Vector3d& { return centres[i]; };
+  const std::vector<Eigen::Vector3d> centre = FingertipCentres(sites, hand);
   const long limit = 2 * options.max_proposals;
   const std::vector<std::array<int, 2>> oriented = OrientedPairs(pairs);
   // Each first pair fills its own list, in parallel (all pairs against all: 60 ms of serial
@@ -325,10 +330,10 @@ std::vector<ContactSet> MergeParallelPairs(const std::vector<ContactSite>& sites
       const auto [a2, b2] = oriented[j];
       if (a1 == a2 || b1 == b2 || a1 == b2 || a2 == b1) continue;
       if (sites[a1].nhat_C.dot(sites[a2].nhat_C) < cos_loose) continue;
-      if (!CentresCompatible(centre(a1), centre(a2), hand)) continue;
+      if (!CentresCompatible(centre[a1], centre[a2], hand)) continue;
       const int best = far_site.Nearest(0.5 * (sites[b1].p_OC + sites[b2].p_OC), sites[b1].nhat_C);
       if (best < 0 || best == a1 || best == a2) continue;
-      if (!CentresCompatible(centre(best), centre(a1), hand) || !CentresCompatible(centre(best), centre(a2), hand))
+      if (!CentresCompatible(centre[best], centre[a1], hand) || !CentresCompatible(centre[best], centre[a2], hand))
         continue;
       ContactSet set;
       set.site = {std::min(a1, a2), std::max(a1, a2), best, -1, -1};
@@ -338,10 +343,7 @@ std::vector<ContactSet> MergeParallelPairs(const std::vector<ContactSite>& sites
       found.push_back(set);
     }
   }
-  std::size_t joined = 0, pairs_joined = 0;
-  while (pairs_joined < per_pair.size() && static_cast<long>(joined) < limit) joined += per_pair[pairs_joined++].size();
-  sets.reserve(joined);
-  for (std::size_t i = 0; i < pairs_joined; ++i) sets.insert(sets.end(), per_pair[i].begin(), per_pair[i].end());
+  sets = JoinUpTo(per_pair, limit);
   SortUniqueShuffle(&sets, options.max_proposals, options.seed + 4);
   return sets;
 }
@@ -351,8 +353,7 @@ std::vector<ContactSet> ThreeAgainstOne(const std::vector<ContactSite>& sites, c
   std::vector<ContactSet> sets;
   const double cos_loose = std::cos(options.proposal_tilt);
   const FacingSiteFinder far_site(sites, search_radius, cos_loose);
-  const std::vector<Eigen::Vector3d> centres = FingertipCentres(sites, hand);
-  auto centre = [&](int i) -> const Eigen::Vector3d& { return centres[i]; };
+  const std::vector<Eigen::Vector3d> centre = FingertipCentres(sites, hand);
   // The near sites of three pairs on nearly parallel lines, within a hand's reach of each
   // other, press against one far site.
   const std::vector<std::array<int, 2>> oriented = OrientedPairs(pairs);
@@ -372,7 +373,7 @@ std::vector<ContactSet> ThreeAgainstOne(const std::vector<ContactSite>& sites, c
       const auto [a, b] = oriented[k];
       if (a == a1 || a == b1 || b == a1 || b == b1) return;
       if (sites[a].nhat_C.dot(sites[a1].nhat_C) < cos_loose) return;
-      if (CentresCompatible(centre(a), centre(a1), hand)) neighbours.push_back(k);
+      if (CentresCompatible(centre[a], centre[a1], hand)) neighbours.push_back(k);
     });
     std::sort(neighbours.begin(), neighbours.end());
     if (neighbours.size() < 2) continue;
@@ -383,11 +384,11 @@ std::vector<ContactSet> ThreeAgainstOne(const std::vector<ContactSite>& sites, c
       const auto [a2, b2] = oriented[neighbours[j]];
       const auto [a3, b3] = oriented[neighbours[l]];
       if (a2 == a3 || a2 == b3 || b2 == a3 || b2 == b3) continue;
-      if (!CentresCompatible(centre(a2), centre(a3), hand)) continue;
+      if (!CentresCompatible(centre[a2], centre[a3], hand)) continue;
       const int best = far_site.Nearest((sites[b1].p_OC + sites[b2].p_OC + sites[b3].p_OC) / 3, sites[b1].nhat_C);
       if (best < 0 || best == a1 || best == a2 || best == a3) continue;
-      if (!CentresCompatible(centre(best), centre(a1), hand) || !CentresCompatible(centre(best), centre(a2), hand) ||
-          !CentresCompatible(centre(best), centre(a3), hand))
+      if (!CentresCompatible(centre[best], centre[a1], hand) || !CentresCompatible(centre[best], centre[a2], hand) ||
+          !CentresCompatible(centre[best], centre[a3], hand))
         continue;
       ContactSet set;
       set.site = {a1, a2, a3, best, -1};
