@@ -42,6 +42,23 @@ void BM_BareEigenvalues6x6(benchmark::State& state) {
 }
 BENCHMARK(BM_BareEigenvalues6x6);
 
+// Baseline per grasp: the eigenvalues-only solve of the very matrix the ranking value solves,
+// H_L = D H D (D = diag(1, 1, 1, 1/L, 1/L, 1/L)). The QR iterations a solve takes depend on
+// the matrix, so this is the fair baseline for the contact count in the argument.
+void BM_RankedEigenvalues6x6(benchmark::State& state) {
+  const auto contacts = Grasp(static_cast<int>(state.range(0)));
+  const Eigen::Vector3d p_ref = Eigen::Vector3d::Zero();
+  const double L = grasp::stability::CalcCharacteristicLength(contacts, p_ref);
+  const Matrix6d H = grasp::stability::CalcFrictionlessStiffness(contacts, p_ref);
+  const grasp::stability::Vector6d d = grasp::stability::LengthScale(L);
+  const Matrix6d H_L = d.asDiagonal() * (0.5 * (H + H.transpose())) * d.asDiagonal();
+  Eigen::SelfAdjointEigenSolver<Matrix6d> solver;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(solver.compute(H_L, Eigen::EigenvaluesOnly));
+  }
+}
+BENCHMARK(BM_RankedEigenvalues6x6)->Arg(3)->Arg(5);
+
 // H^s (Eqs. 16–20) from the contacts, then the ranking value λ_min(H_L): the planner's key.
 void BM_FrictionlessRankingValue(benchmark::State& state) {
   const auto contacts = Grasp(static_cast<int>(state.range(0)));

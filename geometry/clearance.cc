@@ -110,7 +110,7 @@ struct ClearanceChecker::Fcl {
       }
       triangles.emplace_back(corner[0], corner[1], corner[2]);
     }
-    part.bvh = BuildBvh<ObjectBvh>(vertices, triangles);
+    part.bvh = BuildBvh<ObjectBvh>(std::move(vertices), std::move(triangles));
     part.faces = std::move(faces);
     return part;
   }
@@ -183,7 +183,7 @@ struct ClearanceChecker::Fcl {
               fcl::Triangle(vertex(local[0]), vertex(local[1]), vertex(local[2]));
         }
       }
-      body_tree = BuildBvh<BodyBvh>(vertices, triangles);
+      body_tree = BuildBvh<BodyBvh>(std::move(vertices), std::move(triangles));
     });
     return {body_tree.get(), fcl::Transform3d::Identity()};
   }

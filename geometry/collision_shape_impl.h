@@ -5,6 +5,7 @@
 #include <fcl/fcl.h>
 
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "geometry/collision_shape.h"
@@ -21,12 +22,15 @@ using ObjectBvh = fcl::BVHModel<fcl::RSSd>;
 /// crashed refitting them (a Barrett plan on the mustard bottle).
 using BodyBvh = fcl::BVHModel<fcl::OBBRSSd>;
 
-/// The tree of these vertices (m) and triangles (FCL copies them into its own arrays).
+/// The tree of these vertices (m) and triangles. FCL copies them into its own arrays; they
+/// are freed before it builds the tree, the peak of preparing a large mesh.
 template <typename Bvh>
-std::shared_ptr<Bvh> BuildBvh(const std::vector<fcl::Vector3d>& vertices, const std::vector<fcl::Triangle>& triangles) {
+std::shared_ptr<Bvh> BuildBvh(std::vector<fcl::Vector3d> vertices, std::vector<fcl::Triangle> triangles) {
   auto bvh = std::make_shared<Bvh>();
   bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
   bvh->addSubModel(vertices, triangles);
+  std::vector<fcl::Vector3d>().swap(vertices);
+  std::vector<fcl::Triangle>().swap(triangles);
   bvh->endModel();
   bvh->computeLocalAABB();  // here, once: FCL writes it into the shared tree otherwise (below)
   return bvh;
@@ -40,7 +44,7 @@ std::shared_ptr<Bvh> BuildBvh(const TriangleMesh& mesh) {
   std::vector<fcl::Triangle> triangles;
   triangles.reserve(static_cast<std::size_t>(mesh.num_faces()));
   for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) triangles.emplace_back(mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
-  return BuildBvh<Bvh>(vertices, triangles);
+  return BuildBvh<Bvh>(std::move(vertices), std::move(triangles));
 }
 
 /// An FCL geometry at a pose, for one query. The queries pass shared geometries to FCL's

@@ -63,7 +63,13 @@ Vector3d ClosestPointOnSegment(const Vector3d& p, const Vector3d& a, const Vecto
 }
 
 SurfaceQuery::SurfaceQuery(const TriangleMesh& mesh) : mesh_(mesh) {
-  faces_of_vertex_.resize(mesh.num_vertices());
+  // The faces of each vertex by counting sort: counts, offsets, then the faces in order.
+  vertex_face_begin_.assign(static_cast<std::size_t>(mesh.num_vertices()) + 1, 0);
+  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) ++vertex_face_begin_[mesh.F(f, k) + 1];
+  for (std::size_t v = 1; v < vertex_face_begin_.size(); ++v) vertex_face_begin_[v] += vertex_face_begin_[v - 1];
+  faces_of_vertex_.resize(static_cast<std::size_t>(3 * mesh.num_faces()));
+  std::vector<int> next(vertex_face_begin_.begin(), vertex_face_begin_.end() - 1);
   // Each edge (as its sorted vertex pair) with a face using it, sorted: an edge only one
   // face uses is on the boundary. (A sort, not a std::map of the edges: see BENCHMARKS.md,
   // issue 17, for what it saved at 1M triangles.)
@@ -79,7 +85,7 @@ SurfaceQuery::SurfaceQuery(const TriangleMesh& mesh) : mesh_(mesh) {
     face_normals_.row(f) = area_normal.normalized().transpose();
     for (int k = 0; k < 3; ++k) {
       const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
-      faces_of_vertex_[a].push_back(static_cast<int>(f));
+      faces_of_vertex_[next[a]++] = static_cast<int>(f);
       const auto [lo, hi] = std::minmax(a, b);
       edge_faces.emplace_back((static_cast<std::uint64_t>(static_cast<std::uint32_t>(lo)) << 32) |
                                   static_cast<std::uint32_t>(hi),
@@ -95,6 +101,7 @@ SurfaceQuery::SurfaceQuery(const TriangleMesh& mesh) : mesh_(mesh) {
     if (j - i == 1) face_on_boundary_[edge_faces[i].second] = 1;
   }
   std::vector<std::pair<std::uint64_t, int>>().swap(edge_faces);  // freed before the grids are built
+  std::vector<int>().swap(next);
   const double mean_edge = edge_sum / (3.0 * static_cast<double>(std::max<Eigen::Index>(1, mesh.num_faces())));
   vertex_grid_ = std::make_unique<PointGrid>(mesh.V, 2.0 * mean_edge);
 
@@ -128,7 +135,8 @@ SurfacePoint SurfaceQuery::Project(const Vector3d& p) const {
   best.distance = std::numeric_limits<double>::infinity();
   const double reach = std::sqrt(nearest2) + max_edge_;
   vertex_grid_->ForEachWithin(p, reach, [&](int v, double) {
-    for (int f : faces_of_vertex_[v]) {
+    for (int i = vertex_face_begin_[v]; i < vertex_face_begin_[v + 1]; ++i) {
+      const int f = faces_of_vertex_[i];
       const Vector3d q = ClosestPointOnTriangle(p, mesh_.Corner(f, 0), mesh_.Corner(f, 1), mesh_.Corner(f, 2));
       const double d = (q - p).norm();
       if (d < best.distance) best = {q, f, d};

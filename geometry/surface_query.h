@@ -71,7 +71,11 @@ class SurfaceQuery {
   void ForEachFaceNear(const Eigen::Vector3d& p, double radius, Visit&& visit) const;
 
   const TriangleMesh& mesh_;
-  std::vector<std::vector<int>> faces_of_vertex_;
+  // The faces using vertex v, ascending: faces_of_vertex_[vertex_face_begin_[v] ..
+  // vertex_face_begin_[v + 1]) (one array, not a vector per vertex: 37 MiB less at 1M
+  // triangles, BENCHMARKS.md issue 17).
+  std::vector<int> vertex_face_begin_;
+  std::vector<int> faces_of_vertex_;
   double max_edge_{0};
   std::unique_ptr<PointGrid> vertex_grid_;
   // Faces filed under every cell (edge face_cell_) that their bounding box overlaps, so
