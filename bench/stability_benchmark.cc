@@ -1,4 +1,5 @@
-// Stability evaluation against its baseline, a bare 6×6 symmetric eigen solve.
+// Stability evaluation against its baselines: a bare 6×6 symmetric eigen solve of one fixed
+// matrix, and the eigenvalues-only solve of the very matrix each ranking value solves.
 // Run: build/bench/stability_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 
