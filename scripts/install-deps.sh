@@ -20,6 +20,7 @@ packages=(
   python3-pytest         # its tests (python/tests)
   python3-open3d         # its Open3D example and test (python/examples/plan_open3d.py)
   chromium               # the HTML report's browser test (tests/apps/report_browser_test.sh)
+  libmujoco-dev libbullet-dev libbullet-extras-dev  # physics engines: the trials' engine choice (bench/engine_concavity.cc)
   slurm-wlm munge        # a one-node Slurm cluster for grasp-bench's job array (tests/apps/slurm_cluster_test.sh)
 )
 # OpenMP comes with g++ (libgomp), part of build-essential.
