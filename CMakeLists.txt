@@ -86,7 +86,7 @@ foreach(module stability geometry planner)
 endforeach()
 install(FILES apps/grasp_json.h apps/plan_json.h apps/mesh_report_io.h apps/file_io.h apps/report_html.h apps/plan_scene.h
         DESTINATION ${GRASP_INCLUDE_DIR}/apps)
-install(TARGETS grasp-plan grasp-bench grasp-stability grasp-inspect grasp-report RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS grasp-plan grasp-bench grasp-stability grasp-inspect grasp-report grasp-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set(GRASP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/grasp_planner)
 install(EXPORT grasp_plannerTargets NAMESPACE grasp:: DESTINATION ${GRASP_CMAKE_DIR})
 configure_package_config_file(cmake/grasp_plannerConfig.cmake.in

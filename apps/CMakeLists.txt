@@ -49,3 +49,6 @@ target_link_libraries(grasp-report PRIVATE grasp::tools grasp_assimp_assert)
 
 add_executable(grasp-bench grasp_bench_main.cc)
 target_link_libraries(grasp-bench PRIVATE grasp::tools grasp_assimp_assert grasp_process_heap)
+
+add_executable(grasp-sim grasp_sim_main.cc)
+target_link_libraries(grasp-sim PRIVATE grasp::tools grasp::trial grasp_assimp_assert OpenMP::OpenMP_CXX)

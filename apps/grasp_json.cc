@@ -246,17 +246,23 @@ GraspInput ParseGraspJson(const std::string& text, const std::string& source) {
       Fail(source, key, "expected a string, got " + TypeName(root[key]));
     }
   }
-  const json& contacts = Require(root, "contacts", source, "");
-  if (!contacts.is_array()) Fail(source, "contacts", "expected an array, got " + TypeName(contacts));
+  g.contacts = ReadContactsJson(Require(root, "contacts", source, ""), source, "contacts");
+  return g;
+}
+
+std::vector<stability::Contact> ReadContactsJson(const json& contacts, const std::string& source,
+                                                 const std::string& path) {
+  if (!contacts.is_array()) Fail(source, path, "expected an array, got " + TypeName(contacts));
+  std::vector<stability::Contact> out;
   for (std::size_t i = 0; i < contacts.size(); ++i) {
-    g.contacts.push_back(ReadContact(contacts[i], source, "contacts[" + std::to_string(i) + "]"));
+    out.push_back(ReadContact(contacts[i], source, path + "[" + std::to_string(i) + "]"));
   }
   try {
-    stability::ValidateContacts(g.contacts);
+    stability::ValidateContacts(out);
   } catch (const std::invalid_argument& e) {
-    Fail(source, "", e.what());
+    Fail(source, path == "contacts" ? "" : path, e.what());
   }
-  return g;
+  return out;
 }
 
 stability::GraspAnalysisOptions AnalysisOptionsOf(const GraspInput& grasp) {

@@ -29,6 +29,13 @@ struct GraspInput {
 /// @throws std::invalid_argument with a one-line message naming the file and field.
 GraspInput ParseGraspJson(const std::string& text, const std::string& source);
 
+/// The contacts of a grasp file's (or a plan grasp's) `contacts` array, read strictly as
+/// ParseGraspJson() reads them and checked with stability::ValidateContacts().
+/// @param path  where the array is in the document (e.g. "grasps[0].contacts"), for messages.
+/// @throws std::invalid_argument naming `source` and the field.
+std::vector<stability::Contact> ReadContactsJson(const nlohmann::json& contacts, const std::string& source,
+                                                 const std::string& path);
+
 /// The analysis options a grasp file asks for: its characteristic_length, external_load and
 /// friction (the grip-force scan on).
 stability::GraspAnalysisOptions AnalysisOptionsOf(const GraspInput& grasp);

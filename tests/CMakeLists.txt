@@ -126,3 +126,9 @@ set_tests_properties(grasp_plan_cli PROPERTIES COST 70)
 set_tests_properties(slurm_cluster PROPERTIES COST 60)
 set_tests_properties(report_browser PROPERTIES COST 40)
 set_tests_properties(install_consumer PROPERTIES COST 10)
+
+grasp_add_planner_test(grasp_trial_test stability/grasp_trial_test.cc)
+target_link_libraries(grasp_trial_test PRIVATE grasp::trial)
+add_test(NAME grasp_sim_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_sim_cli_test.sh
+                 $<TARGET_FILE:grasp-plan> $<TARGET_FILE:grasp-sim> ${PROJECT_SOURCE_DIR}/../shared/meshes)
