@@ -79,7 +79,7 @@ struct Perturbation {
   Vector3d angular_impulse{Vector3d::Zero()};  // N m s
 };
 
-/// One trial in a world of its own (Bullet keeps no global state between worlds).
+/// One trial in a world of its own (Bullet's only globals are statistics counters).
 TrialOutcome RunTrial(Prepared& p, const TrialOptions& o, const Perturbation& perturbation, double* settle_translation,
                       double* settle_rotation) {
   btDefaultCollisionConfiguration config;
