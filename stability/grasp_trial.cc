@@ -252,13 +252,11 @@ GraspTrialResult RunGraspTrials(const TrialObject& object, const std::vector<Con
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const Contact& c = contacts[i];
     Servo s;
-    if (c.K_C) {
-      s.K = 0.5 * (*c.K_C + c.K_C->transpose());
-    } else {
-      Matrix3d R_f;
-      R_f << c.nhat_C, c.d1_C, c.nhat_C.cross(c.d1_C);
-      s.K = R_f * c.k_C.asDiagonal() * R_f.transpose();
-    }
+    // The spring in O from the seed's frame Σ_f (ToSeedContact(): k_C's springs or K_C, symmetrised).
+    const SeedContact seed = ToSeedContact(c, Vector3d::Zero());
+    Matrix3d R_f;
+    R_f << seed.r_x, seed.r_y, seed.r_z;
+    s.K = R_f * seed.K * R_f.transpose();
     const Eigen::SelfAdjointEigenSolver<Matrix3d> modes(s.K);
     const double omega = std::sqrt(modes.eigenvalues().maxCoeff() / o.tip_mass);
     if (omega * o.timestep > 0.5) {
