@@ -14,9 +14,6 @@
 // triangle and its copy 1 mm inward: a prism, whose hull is itself); Bullet 3.24 (double
 // precision) with the object as a btGImpactMeshShape (Bullet's concave mesh for moving
 // bodies). Prints one Markdown row per mesh and engine, with the wall time of the 1 s.
-#include <btBulletDynamicsCommon.h>
-#include <BulletCollision/Gimpact/btGImpactCollisionAlgorithm.h>
-#include <BulletCollision/Gimpact/btGImpactShape.h>
 #include <mujoco/mujoco.h>
 
 #include <chrono>
@@ -33,11 +30,13 @@
 #include "geometry/mesh_loader.h"
 #include "geometry/mesh_validation.h"
 #include "geometry/surface_query.h"
+#include "stability/bullet_world.h"
 
 namespace {
 
 using Eigen::Vector3d;
 using grasp::geometry::TriangleMesh;
+namespace bullet = grasp::stability::bullet;
 
 constexpr double kRadius = 0.010;    // m: HandModel's default tip_radius
 constexpr double kMass = 0.010;      // kg
@@ -163,26 +162,12 @@ Outcome RunMuJoCo(const TriangleMesh& mesh, const Probe& probe, bool per_triangl
 
 /// Bullet 3.24 (double): the object a static btGImpactMeshShape, the tip a dynamic sphere.
 Outcome RunBullet(const TriangleMesh& mesh, const Probe& probe, const grasp::geometry::SurfaceQuery& q) {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher(&config);
-  btGImpactCollisionAlgorithm::registerAlgorithm(&dispatcher);
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
-  world.setGravity(btVector3(0, 0, -9.81));
-
-  std::vector<int> indices(static_cast<std::size_t>(3 * mesh.num_faces()));
-  std::vector<btScalar> vertices(static_cast<std::size_t>(3 * mesh.num_vertices()));
-  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f)
-    for (int k = 0; k < 3; ++k) indices[3 * f + k] = mesh.F(f, k);
-  for (Eigen::Index v = 0; v < mesh.num_vertices(); ++v)
-    for (int k = 0; k < 3; ++k) vertices[3 * v + k] = mesh.V(v, k);
-  btTriangleIndexVertexArray array(static_cast<int>(mesh.num_faces()), indices.data(), 3 * sizeof(int),
-                                   static_cast<int>(mesh.num_vertices()), vertices.data(), 3 * sizeof(btScalar));
-  btGImpactMeshShape object_shape(&array);
-  object_shape.setMargin(0.0);
-  object_shape.updateBound();
-  btRigidBody object(0.0, nullptr, &object_shape);
+  // The trials' own world and mesh shape (stability/bullet_world.h), with gravity on.
+  bullet::World bullet_world(btVector3(0, 0, -9.81));
+  btDiscreteDynamicsWorld& world = bullet_world.world;
+  btCollisionDispatcher& dispatcher = bullet_world.dispatcher;
+  const bullet::Mesh object_shape(mesh.V, mesh.F);
+  btRigidBody object(0.0, nullptr, object_shape.shape.get());
   world.addRigidBody(&object);
 
   btSphereShape tip_shape(kRadius);

@@ -1,12 +1,6 @@
 #include "stability/grasp_trial.h"
 
-#include <btBulletDynamicsCommon.h>
-#include <BulletCollision/Gimpact/btGImpactCollisionAlgorithm.h>
-#include <BulletCollision/Gimpact/btGImpactShape.h>
-
 #include <Eigen/Eigenvalues>
-
-#include "geometry/mesh_validation.h"
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
@@ -14,6 +8,9 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+
+#include "geometry/mesh_validation.h"
+#include "stability/bullet_world.h"
 
 namespace grasp::stability {
 namespace {
@@ -50,12 +47,11 @@ struct Prepared {
   Matrix3d R;                  // the body frame's axes in O (principal axes)
   Vector3d centre;             // the body frame's origin in O: the centre of mass
   double gyration_radius{0};   // ρ = sqrt(tr I / 2m) (m)
-  std::vector<int> indices;
-  std::vector<btScalar> vertices;  // in the body frame
-  std::unique_ptr<btTriangleIndexVertexArray> array;
-  std::unique_ptr<btGImpactMeshShape> object_shape;
+  std::unique_ptr<bullet::Mesh> object_shape;  // in the body frame
   std::unique_ptr<btSphereShape> tip_shape;
   std::vector<Servo> servos;
+  double tip_mass{0};  // kg, resolved from the options
+  double timestep{0};  // s, resolved from the options
 };
 
 /// The rotation angle (rad) of R, in [0, π].
@@ -82,17 +78,11 @@ struct Perturbation {
 /// One trial in a world of its own (Bullet's only globals are statistics counters).
 TrialOutcome RunTrial(Prepared& p, const TrialOptions& o, const Perturbation& perturbation, double* settle_translation,
                       double* settle_rotation) {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher(&config);
-  btGImpactCollisionAlgorithm::registerAlgorithm(&dispatcher);
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
-  world.setGravity(btVector3(0, 0, 0));
-  world.getSolverInfo().m_numIterations = 50;
+  bullet::World bullet_world(btVector3(0, 0, 0));
+  btDiscreteDynamicsWorld& world = bullet_world.world;
   const double mu = o.mu.value_or(0.0);
 
-  btRigidBody::btRigidBodyConstructionInfo object_info(p.mass, nullptr, p.object_shape.get(),
+  btRigidBody::btRigidBodyConstructionInfo object_info(p.mass, nullptr, p.object_shape->shape.get(),
                                                        ToBt(p.principal_inertia));
   object_info.m_startWorldTransform = btTransform(ToBtBasis(p.R), ToBt(p.centre));
   object_info.m_friction = mu;
@@ -104,10 +94,10 @@ TrialOutcome RunTrial(Prepared& p, const TrialOptions& o, const Perturbation& pe
   world.addRigidBody(&object);
 
   btVector3 tip_inertia;
-  p.tip_shape->calculateLocalInertia(o.tip_mass, tip_inertia);
+  p.tip_shape->calculateLocalInertia(p.tip_mass, tip_inertia);
   std::vector<std::unique_ptr<btRigidBody>> tips;
   for (const Servo& s : p.servos) {
-    btRigidBody::btRigidBodyConstructionInfo info(o.tip_mass, nullptr, p.tip_shape.get(), tip_inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(p.tip_mass, nullptr, p.tip_shape.get(), tip_inertia);
     info.m_startWorldTransform = btTransform(btQuaternion::getIdentity(), ToBt(s.start));
     info.m_friction = 1.0;  // Bullet's combined friction is the product: μ × 1
     info.m_rollingFriction = 0;
@@ -130,10 +120,10 @@ TrialOutcome RunTrial(Prepared& p, const TrialOptions& o, const Perturbation& pe
       const Vector3d v = ToEigen(tips[i]->getLinearVelocity());
       tips[i]->applyCentralForce(ToBt(Vector3d(s.K * (s.rest - x) - s.D * v)));
     }
-    world.stepSimulation(o.timestep, 1, o.timestep);
+    world.stepSimulation(p.timestep, 1, p.timestep);
   };
-  const int settle_steps = static_cast<int>(std::lround(o.settle_time / o.timestep));
-  const int hold_steps = static_cast<int>(std::lround(o.hold_time / o.timestep));
+  const int settle_steps = static_cast<int>(std::lround(o.settle_time / p.timestep));
+  const int hold_steps = static_cast<int>(std::lround(o.hold_time / p.timestep));
   for (int k = 0; k < settle_steps; ++k) step();
 
   const btTransform settled = object.getWorldTransform();
@@ -183,8 +173,8 @@ void Validate(const TrialObject& object, const std::vector<Contact>& contacts, c
     }
   };
   positive(o.tip_radius, "tip_radius");
-  positive(o.tip_mass, "tip_mass");
-  positive(o.timestep, "timestep");
+  if (o.tip_mass) positive(*o.tip_mass, "tip_mass");
+  if (o.timestep) positive(*o.timestep, "timestep");
   positive(o.hold_time, "hold_time");
   positive(o.max_translation, "max_translation");
   positive(o.max_rotation, "max_rotation");
@@ -232,23 +222,13 @@ GraspTrialResult RunGraspTrials(const TrialObject& object, const std::vector<Con
   p.principal_inertia = principal.eigenvalues();
   p.centre = props.centroid;
   p.gyration_radius = std::sqrt(p.principal_inertia.sum() / (2.0 * p.mass));
-  p.indices.resize(static_cast<std::size_t>(3 * F.rows()));
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) p.indices[3 * f + k] = F(f, k);
-  p.vertices.resize(static_cast<std::size_t>(3 * V.rows()));
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
-    const Vector3d local = p.R.transpose() * (V.row(v).transpose() - p.centre);
-    for (int k = 0; k < 3; ++k) p.vertices[3 * v + k] = local[k];
-  }
-  p.array = std::make_unique<btTriangleIndexVertexArray>(static_cast<int>(F.rows()), p.indices.data(),
-                                                         3 * static_cast<int>(sizeof(int)),
-                                                         static_cast<int>(V.rows()), p.vertices.data(),
-                                                         3 * static_cast<int>(sizeof(btScalar)));
-  p.object_shape = std::make_unique<btGImpactMeshShape>(p.array.get());
-  p.object_shape->setMargin(0.0);
-  p.object_shape->updateBound();
+  // The mesh in the body frame: x_B = Rᵀ (x_O - centre), row-wise.
+  const Eigen::MatrixX3d V_B = (V.rowwise() - p.centre.transpose()) * p.R;
+  p.object_shape = std::make_unique<bullet::Mesh>(V_B, F);
   p.tip_shape = std::make_unique<btSphereShape>(o.tip_radius);
 
+  p.tip_mass = o.tip_mass.value_or(std::min(0.02, 0.1 * p.mass));
+  double omega_max = 0;  // rad/s, the stiffest servo's frequency
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const Contact& c = contacts[i];
     Servo s;
@@ -258,18 +238,21 @@ GraspTrialResult RunGraspTrials(const TrialObject& object, const std::vector<Con
     R_f << seed.r_x, seed.r_y, seed.r_z;
     s.K = R_f * seed.K * R_f.transpose();
     const Eigen::SelfAdjointEigenSolver<Matrix3d> modes(s.K);
-    const double omega = std::sqrt(modes.eigenvalues().maxCoeff() / o.tip_mass);
-    if (omega * o.timestep > 0.5) {
+    const double omega = std::sqrt(modes.eigenvalues().maxCoeff() / p.tip_mass);
+    if (o.timestep && omega * *o.timestep > 0.5) {
       std::ostringstream msg;
       msg << "contacts[" << i << "]: the servo's frequency " << omega << " rad/s times options.timestep "
-          << o.timestep << " s is over 0.5: lower the timestep or raise options.tip_mass";
+          << *o.timestep << " s is over 0.5: lower the timestep or raise options.tip_mass";
       Fail(msg.str());
     }
-    s.D = 2.0 * std::sqrt(o.tip_mass) * modes.operatorSqrt();
+    omega_max = std::max(omega_max, omega);
+    s.D = 2.0 * std::sqrt(p.tip_mass) * modes.operatorSqrt();
     s.start = c.p_OC + o.tip_radius * c.nhat_C;
     s.rest = s.start + s.K.ldlt().solve(c.f_C);  // K (rest - start) = f_C: the planned preload
     p.servos.push_back(s);
   }
+
+  p.timestep = o.timestep.value_or(std::min(1e-3, 0.25 / omega_max));
 
   std::vector<Perturbation> perturbations;
   if (o.gravity_trials) {
@@ -300,6 +283,8 @@ GraspTrialResult RunGraspTrials(const TrialObject& object, const std::vector<Con
                                      k == 0 ? &result.settle_rotation : nullptr));
     if (result.trials.back().success) ++result.successes;
   }
+  result.tip_mass = p.tip_mass;
+  result.timestep = p.timestep;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

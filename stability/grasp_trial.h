@@ -39,10 +39,16 @@ struct TrialObject {
 
 struct TrialOptions {
   double tip_radius{0.010};  ///< m: each fingertip's sphere; its centre is p_OC + r nhat_C.
-  double tip_mass{0.02};     ///< kg, each fingertip body.
+  /// kg, each fingertip body; default min(0.02, 0.1 × the object's mass). The seed's springs
+  /// are massless: a tip as heavy as the object (a 10 g spoon, a 20 g tip) is far from the
+  /// model, and Bullet's solver settles such mass ratios poorly (the pilot's lightest
+  /// objects: 48 % of frictional grasps settled with 20 g tips, 95 % with 5 g; issue 15).
+  std::optional<double> tip_mass;
   std::optional<double> mu;  ///< Coulomb friction; nullopt: frictionless (Bullet's μ = 0).
   double gravity{9.81};      ///< m/s², the gravity trials' acceleration.
-  double timestep{0.001};    ///< s
+  /// s; default min(1 ms, 0.25 / ω), ω = sqrt(λ_max(K) / tip mass) the stiffest servo's
+  /// frequency (the step must resolve it; over 0.5 / ω is refused).
+  std::optional<double> timestep;
   double settle_time{0.5};   ///< s, without gravity, before each perturbation
   double hold_time{2.0};     ///< s the pose is watched after the perturbation
   double max_translation{0.005};  ///< m: success bound on the centre of mass's displacement
@@ -76,6 +82,8 @@ struct GraspTrialResult {
   double settle_translation{0};
   double settle_rotation{0};
   double seconds{0};  ///< wall time of all trials
+  double tip_mass{0};  ///< kg, as used (TrialOptions::tip_mass or its default)
+  double timestep{0};  ///< s, as used
 };
 
 /// Runs the trials of one grasp.

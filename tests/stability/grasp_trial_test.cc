@@ -171,7 +171,7 @@ TEST(GraspTrialTest, BadInputNamesTheField) {
   o.mu = -1;
   throws(shell, contacts, o, "options.mu");
   o = {};
-  o.timestep = 0.01;  // the servo's 224 rad/s: unstable at this step
+  o.timestep = 0.01;  // the servo: 447 rad/s with the default 5 g tip (a tenth of 0.05 kg): unstable at this step
   throws(shell, contacts, o, "lower the timestep");
   TrialObject heavy = shell;
   heavy.mass = 0;
