@@ -17,6 +17,18 @@ using namespace json_read;  // NOLINT: the strict readers
 
 json Vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 json Finite(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+json Optional(const std::optional<double>& x) { return x ? Finite(*x) : json(nullptr); }
+
+json RobustnessToJson(const planner::GraspRobustness& r) {
+  return {{"samples", r.samples},
+          {"in_equilibrium", r.in_equilibrium},
+          {"stable", r.stable},
+          {"stable_fraction", r.stable_fraction},
+          {"ranking_value_mean", Optional(r.ranking_value_mean)},
+          {"ranking_value_q10", Optional(r.ranking_value_q10)},
+          {"ferrari_canny_mean", Optional(r.ferrari_canny_mean)},
+          {"ferrari_canny_q10", Optional(r.ferrari_canny_q10)}};
+}
 
 }  // namespace
 
@@ -334,7 +346,12 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
                   {"min_force_share", request.min_force_share},
                   {"mass", request.mass ? json(*request.mass) : json(nullptr)},
                   {"density", request.density ? json(*request.density) : json(nullptr)},
-                  {"gravity", request.gravity ? Vec(*request.gravity) : json(nullptr)}};
+                  {"gravity", request.gravity ? Vec(*request.gravity) : json(nullptr)},
+                  {"robustness", {{"samples", request.robustness.samples},
+                                  {"position_sigma", request.robustness.position_sigma},
+                                  {"normal_sigma_deg", request.robustness.normal_sigma_deg},
+                                  {"curvature_sigma", request.robustness.curvature_sigma},
+                                  {"friction_sigma", request.robustness.friction_sigma}}}};
   j["load"] = result.load ? json{{"mass", result.mass}, {"force", Vec(result.load->force)}, {"point", Vec(result.load->point)}}
                           : json(nullptr);
   j["status"] = planner::ToString(result.status);
@@ -351,6 +368,7 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
       o["selection_block"] = g.selection_block;
       o["ranking_value"] = Finite(g.ranking_value);
       o["ferrari_canny_epsilon"] = g.ferrari_canny ? json(*g.ferrari_canny) : json(nullptr);
+      if (g.robustness) o["robustness"] = RobustnessToJson(*g.robustness);
       o["contacts"] = ContactsToJson(g.contacts);
       json centres = json::array(), approach = json::array(), normal_forces = json::array();
       for (std::size_t k = 0; k < g.contacts.size(); ++k) {

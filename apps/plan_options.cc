@@ -44,6 +44,16 @@ void AddPlanOptions(CLI::App& app, PlanOptions& o) {
       ->check(CLI::Validator(
           [](std::string& text) { return text.empty() || text[0] == '-' ? std::string("must be an integer >= 0") : ""; },
           "INT >= 0"));
+  app.add_option("--robust-samples", o.robustness.samples,
+                 "per reported grasp: perturbed copies for the robust metrics (default 0: none; Dex-Net uses 25)");
+  app.add_option("--robust-position-sigma", o.robustness.position_sigma,
+                 "robust samples: each contact moved along the surface by N(0, s^2) per tangent axis, m (default 0.005)");
+  app.add_option("--robust-normal-sigma-deg", o.robustness.normal_sigma_deg,
+                 "robust samples: the refitted normal turned further, deg (default 0)");
+  app.add_option("--robust-curvature-sigma", o.robustness.curvature_sigma,
+                 "robust samples: each curvature times 1 + N(0, s^2) (default 0)");
+  app.add_option("--robust-friction-sigma", o.robustness.friction_sigma,
+                 "robust samples: mu + N(0, s^2), at least 0 (default 0.1)");
   app.add_option("--threads", o.threads, "OpenMP threads (default: all); the output does not depend on it");
   app.add_option("--time-limit", o.time_limit, "wall-clock limit, s (default none)");
   auto* units = app.add_option("--units", o.units, "length unit of the mesh file: m, cm, mm or in (default m)");
@@ -106,6 +116,7 @@ planner::GraspPlanRequest MakeRequest(const PlanOptions& o) {
   request.time_limit = o.time_limit;
   request.mass = o.mass;
   request.density = o.density;
+  request.robustness = o.robustness;
   if (!o.gravity.empty()) {
     if (!o.mass && !o.density) throw std::invalid_argument("--gravity needs --mass or --density");
     request.gravity = Eigen::Vector3d(o.gravity[0], o.gravity[1], o.gravity[2]);

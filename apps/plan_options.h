@@ -28,6 +28,7 @@ struct PlanOptions {
   std::uint64_t seed{planner::GraspPlanRequest{}.seed};
   int threads{0};
   double time_limit{0};
+  planner::RobustnessSettings robustness;  ///< --robust-samples and the σ flags.
   std::string units;
   std::optional<double> scale;  ///< metres per file unit; LoadMesh() rejects ≤ 0.
 };

@@ -14,6 +14,7 @@ add_library(grasp_planner
   candidate_ranking.cc
   candidate_proposals.cc
   grasp_selection.cc
+  grasp_robustness.cc
   grasp_planner.cc)
 add_library(grasp::planner ALIAS grasp_planner)
 target_include_directories(grasp_planner PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/grasp_planner> $<INSTALL_INTERFACE:include>)

@@ -2,8 +2,11 @@
 
 #include <omp.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -11,6 +14,7 @@
 #include "planner/candidate_proposals.h"
 #include "planner/candidate_ranking.h"
 #include "planner/contact_sites.h"
+#include "planner/grasp_robustness.h"
 #include "planner/grasp_selection.h"
 #include "planner/placement.h"
 #include "stability/modal_analysis.h"
@@ -81,6 +85,7 @@ void ValidateRequest(const GraspPlanRequest& r) {
     out << "request.gravity = [" << r.gravity->transpose() << "]: must be finite and non-zero (m/s^2)";
     throw std::invalid_argument(out.str());
   }
+  internal::ValidateRobustness(r.robustness);
 }
 
 namespace {
@@ -88,6 +93,42 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// The robustness stage: every reported grasp of both lists, in parallel; each grasp's
+/// samples are drawn from the plan's seed, its list and its index, so its figures depend
+/// neither on top_k nor on the thread count.
+void AddRobustness(const GraspPlanRequest& request, const internal::PlacementContext& ctx,
+                        const ObjectModel& object, GraspPlanResult* result) {
+  struct Job {
+    PlannedGrasp* grasp;
+    internal::StiffnessModel model;
+    std::uint64_t seed;
+  };
+  std::vector<Job> jobs;
+  auto add = [&](std::vector<PlannedGrasp>& list, internal::StiffnessModel model, std::uint64_t list_id) {
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      std::seed_seq mix{request.seed, list_id, static_cast<std::uint64_t>(i)};
+      std::array<std::uint32_t, 2> words{};
+      mix.generate(words.begin(), words.end());
+      jobs.push_back({&list[i], model, (static_cast<std::uint64_t>(words[0]) << 32) | words[1]});
+    }
+  };
+  add(result->grasps, internal::StiffnessModel::kFrictionless, 0);
+  add(result->frictional_grasps, internal::StiffnessModel::kFrictional, 1);
+  const long n = static_cast<long>(jobs.size());
+  std::vector<std::exception_ptr> failure(jobs.size());  // none expected; never thrown out of the loop
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long k = 0; k < n; ++k) {
+    try {
+      jobs[k].grasp->robustness =
+          internal::EvaluateRobustness(*jobs[k].grasp, ctx, jobs[k].model, object, request.robustness, jobs[k].seed);
+    } catch (...) {
+      failure[k] = std::current_exception();
+    }
+  }
+  for (const std::exception_ptr& e : failure)
+    if (e) std::rethrow_exception(e);
+}
 
 /// Sets OpenMP's thread count for the scope of one plan and restores it afterwards.
 class ThreadScope {
@@ -325,6 +366,12 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
         rank_and_select(internal::StiffnessModel::kFrictional, proposals.frictional, PlanStage::kRankFrictional,
                         PlanStage::kAnalyseFrictional, &stats.frictional_candidates_ranked,
                         &stats.frictional_candidates_stable, &stats.frictional_candidates_rejected);
+  }
+  if (request.robustness.samples > 0) {
+    stage(PlanStage::kRobustness);
+    t0 = Clock::now();
+    AddRobustness(request, ctx, object, &result);
+    stats.seconds.emplace_back(ToString(PlanStage::kRobustness), SecondsSince(t0));
   }
   result.recommended = internal::RecommendedOrder(result.grasps, result.frictional_grasps,
                                                   hand.friction && *hand.friction > 0, selection.min_separation);

@@ -30,6 +30,25 @@
 
 namespace grasp::planner {
 
+/// How the reported grasps' robustness is sampled (GraspPlanRequest::robustness): each sample
+/// moves every contact along the surface, describes the surface afresh there (normal,
+/// principal curvatures), optionally perturbs those and μ further, balances the forces again
+/// by the list's model and evaluates it (grasp_robustness.h). Dex-Net's settings are the
+/// defaults where it has one (σ 5 mm, σ_μ 0.1, 25 samples).
+struct RobustnessSettings {
+  /// Perturbed copies per reported grasp; 0 (the default) evaluates none.
+  int samples{0};
+  /// m, ≥ 0: each contact moves by N(0, σ²) along each of its two tangent directions, then
+  /// onto the mesh.
+  double position_sigma{0.005};
+  /// deg, ≥ 0: each re-fitted normal is turned further by N(0, σ²) about each tangent axis.
+  double normal_sigma_deg{0};
+  /// ≥ 0: each re-fitted principal curvature is multiplied by 1 + N(0, σ²).
+  double curvature_sigma{0};
+  /// ≥ 0: μ + N(0, σ²), at least 0, per sample (with a friction coefficient only).
+  double friction_sigma{0.1};
+};
+
 struct GraspPlanRequest {
   /// Equilibrium candidates to rank (the budget), > 0.
   int max_candidates{20000};
@@ -71,6 +90,10 @@ struct GraspPlanRequest {
   std::optional<double> density;
   /// Gravity (m/s², in O); default -9.81 × the table's normal with a table, else (0, 0, -9.81).
   std::optional<Eigen::Vector3d> gravity;
+  /// Robustness of each reported grasp under perturbed contacts (PlannedGrasp::robustness);
+  /// off by default (samples = 0). Seeded by `seed` and the grasp's list and index, so a
+  /// grasp's figures do not depend on top_k or the thread count.
+  RobustnessSettings robustness;
   /// Called from the calling thread as each stage starts, e.g. to show progress; may be
   /// empty.
   std::function<void(PlanStage stage)> on_stage;
@@ -99,6 +122,25 @@ enum class CandidateFamily {
 };
 const char* ToString(CandidateFamily family);
 
+/// A grasp's ranking under perturbed contacts (RobustnessSettings), over its samples.
+struct GraspRobustness {
+  int samples{0};
+  /// Samples whose forces balance by the list's model: frictionless, after the contacts
+  /// slide to an equilibrium within the planner's reach and normal tilt, with Eq. 21 holding
+  /// (no fingertip slides away); frictional, inside the sample's friction cones at the
+  /// sample's points.
+  int in_equilibrium{0};
+  /// Of those, the ones stable by the list's model (the ranked modes of H^s, or H^r, ≻ 0).
+  int stable{0};
+  double stable_fraction{0};  ///< stable / samples: the robust stability.
+  /// The list's ranking value (N/m) over the samples in equilibrium: its mean and its 10 %
+  /// quantile (the ⌈0.1 n⌉-th smallest); none when no sample is in equilibrium.
+  std::optional<double> ranking_value_mean, ranking_value_q10;
+  /// With a friction coefficient: the Ferrari–Canny ε over all samples (0 where there is no
+  /// force closure or no surface fit), mean and 10 % quantile.
+  std::optional<double> ferrari_canny_mean, ferrari_canny_q10;
+};
+
 /// One returned grasp.
 struct PlannedGrasp {
   /// The contacts as the stability module takes them: positions on the mesh, unit
@@ -126,6 +168,8 @@ struct PlannedGrasp {
   /// (stability::CalcFerrariCanny(), 4-sided friction pyramids, torques over L).
   std::optional<double> ferrari_canny;
   stability::GraspAnalysis analysis;  ///< the full analysis about the reference point.
+  /// With GraspPlanRequest::robustness.samples > 0.
+  std::optional<GraspRobustness> robustness;
   /// With a real hand (HandModel::articulated): the palm pose, joint angles, pre-grasp and
   /// joint torques that execute the grasp; fingertip_centers are then its forward kinematics.
   std::optional<HandPosture> hand_posture;

@@ -48,6 +48,7 @@ const char* ToString(PlanStage stage) {
     case PlanStage::kAnalyse: return "analyse";
     case PlanStage::kRankFrictional: return "rank_frictional";
     case PlanStage::kAnalyseFrictional: return "analyse_frictional";
+    case PlanStage::kRobustness: return "robustness";
   }
   return "unknown";
 }

@@ -68,8 +68,10 @@ enum class PlanStage {
   kAnalyse,            ///< place the best on the mesh, pick distinct ones, analyse them fully.
   kRankFrictional,     ///< as kRank for the frictional candidates (with a friction coefficient).
   kAnalyseFrictional,  ///< as kAnalyse for them.
+  kRobustness,         ///< the reported grasps' robustness samples (when requested).
 };
-/// "prepare", "sites", "generate", "rank", "analyse", "rank_frictional", "analyse_frictional".
+/// "prepare", "sites", "generate", "rank", "analyse", "rank_frictional", "analyse_frictional",
+/// "robustness".
 const char* ToString(PlanStage stage);
 
 }  // namespace grasp::planner

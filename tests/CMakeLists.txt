@@ -69,7 +69,7 @@ endfunction()
 
 grasp_add_planner_test(grasp_planner_test planner/grasp_planner_test.cc)
 foreach(stage hand_model force_balance surface_refinement contact_sets contact_sites placement grasp_selection
-              object_model concurrent_plans)
+              object_model concurrent_plans grasp_robustness)
   grasp_add_planner_test(${stage}_test planner/${stage}_test.cc)
 endforeach()
 target_link_libraries(concurrent_plans_test PRIVATE grasp::tools)  # the hand file reader

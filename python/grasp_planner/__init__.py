@@ -38,7 +38,10 @@ def plan(target, hand=None, **request):
         table: a Table in place of the hand's; site_spacing (m, 0 automatic), target_sites,
         max_normal_tilt_deg, penetration_tolerance (m), min_force_share;
         mass (kg) or density (kg/m³), and gravity (3,) m/s² in the mesh's frame: the object's
-        weight, which every grasp must carry (Plan.load, Grasp.holds).
+        weight, which every grasp must carry (Plan.load, Grasp.holds);
+        robust_samples (0: none; Dex-Net uses 25), robust_position_sigma (m, 0.005),
+        robust_normal_sigma_deg (0), robust_curvature_sigma (0), robust_friction_sigma (0.1):
+        each grasp's ranking under perturbed contacts (Grasp.robustness).
     Raises ValueError naming the field for a bad request or hand; TypeError for a target
     that is neither a Mesh nor an Object. Expected outcomes (no grasp, none stable, the
     time limit) are in Plan.status and Plan.message.

@@ -111,6 +111,9 @@ class Grasp:
         verdict apart from it (what the ranking reads for two fingers), or None.
         ranked_verdict: verdict_excluding_spin if there is a spin mode, else verdict.
         ferrari_canny: ε or None (with friction).
+        robustness: with robust_samples > 0, a dict {samples, in_equilibrium, stable,
+        stable_fraction, ranking_value_mean, ranking_value_q10, ferrari_canny_mean,
+        ferrari_canny_q10} (docs/grasp-plan.md, "Robust metrics"); else None.
         frictionless, frictional: ModelAnalysis; force_range: the ranked model's range.
         reference_point: (3,); characteristic_length: L (m).
         URDF hands: hand_pose, pregrasp_hand_pose (4, 4) palm link in O; joint_positions,
@@ -143,6 +146,7 @@ class Grasp:
         self.verdict_excluding_spin = data.get("verdict_excluding_spin")
         self.ranked_verdict = self.verdict_excluding_spin if self.spin_mode is not None else self.verdict
         self.ferrari_canny = data.get("ferrari_canny_epsilon")
+        self.robustness = data.get("robustness")
         # With a weight: {"max_weight", "max_mass", "grip_force_needed", "holds_the_weight"}.
         self.holds = data.get("holds")
         self.frictionless = ModelAnalysis(data["frictionless"])

@@ -179,8 +179,10 @@ grasp::planner::GraspPlanRequest MakeRequest(int top, int candidates, std::optio
                                              double penetration_tolerance, double min_force_share,
                                              std::optional<double> mass = std::nullopt,
                                              std::optional<double> density = std::nullopt,
-                                             const py::object& gravity = py::none()) {
+                                             const py::object& gravity = py::none(),
+                                             const grasp::planner::RobustnessSettings& robustness = {}) {
   grasp::planner::GraspPlanRequest request;
+  request.robustness = robustness;
   request.mass = mass;
   request.density = density;
   if (!gravity.is_none()) {
@@ -468,10 +470,15 @@ Object(mesh, tip_radius=0.01)
          std::optional<double> min_separation, std::uint64_t seed, int threads, double time_limit,
          double site_spacing, int target_sites, double max_normal_tilt_deg, double penetration_tolerance,
          double min_force_share, std::optional<grasp::planner::TablePlane> table, std::optional<double> mass,
-         std::optional<double> density, const py::object& gravity) {
+         std::optional<double> density, const py::object& gravity, int robust_samples, double robust_position_sigma,
+         double robust_normal_sigma_deg, double robust_curvature_sigma, double robust_friction_sigma) {
+        const grasp::planner::RobustnessSettings robustness{robust_samples, robust_position_sigma,
+                                                            robust_normal_sigma_deg, robust_curvature_sigma,
+                                                            robust_friction_sigma};
         return Plan(target, hand,
                     MakeRequest(top, candidates, min_separation, seed, threads, time_limit, site_spacing, target_sites,
-                                max_normal_tilt_deg, penetration_tolerance, min_force_share, mass, density, gravity),
+                                max_normal_tilt_deg, penetration_tolerance, min_force_share, mass, density, gravity,
+                                robustness),
                     table);
       },
       py::arg("target"), py::arg("hand"), py::kw_only(), py::arg("top") = grasp::planner::GraspPlanRequest{}.top_k,
@@ -485,6 +492,11 @@ Object(mesh, tip_radius=0.01)
       py::arg("min_force_share") = grasp::planner::GraspPlanRequest{}.min_force_share,
       py::arg("table") = py::none(), py::arg("mass") = py::none(), py::arg("density") = py::none(),
       py::arg("gravity") = py::none(),
+      py::arg("robust_samples") = grasp::planner::RobustnessSettings{}.samples,
+      py::arg("robust_position_sigma") = grasp::planner::RobustnessSettings{}.position_sigma,
+      py::arg("robust_normal_sigma_deg") = grasp::planner::RobustnessSettings{}.normal_sigma_deg,
+      py::arg("robust_curvature_sigma") = grasp::planner::RobustnessSettings{}.curvature_sigma,
+      py::arg("robust_friction_sigma") = grasp::planner::RobustnessSettings{}.friction_sigma,
       "PlanGrasps() without the GIL; the plan JSON of grasp-plan as a Document.");
 
   m.def(

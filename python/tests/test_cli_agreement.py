@@ -15,6 +15,10 @@ from conftest import MUSTARD, SHARED_MESHES, SOURCE_DIR, run_tool, without_timin
      {"fingers": 4, "friction": 0.5, "tip_radius": 0.012}, {"top": 4, "seed": 7, "table": gp.Table(0.0)}),
     (["--friction", "0.5", "--top", "2", "--candidates", "2000", "--mass", "0.3", "--gravity", "0", "-9.81", "0"],
      {"friction": 0.5}, {"top": 2, "candidates": 2000, "mass": 0.3, "gravity": (0, -9.81, 0)}),
+    (["--friction", "0.5", "--top", "3", "--robust-samples", "8", "--robust-position-sigma", "0.004",
+      "--robust-normal-sigma-deg", "1", "--robust-curvature-sigma", "0.1", "--robust-friction-sigma", "0.05"],
+     {"friction": 0.5}, {"top": 3, "robust_samples": 8, "robust_position_sigma": 0.004, "robust_normal_sigma_deg": 1,
+                         "robust_curvature_sigma": 0.1, "robust_friction_sigma": 0.05}),
 ])
 def test_python_plan_equals_cli_plan(tmp_path, mustard, flags, hand_kwargs, plan_kwargs):
     out = tmp_path / "cli.json"
@@ -26,6 +30,11 @@ def test_python_plan_equals_cli_plan(tmp_path, mustard, flags, hand_kwargs, plan
     assert len(plan.grasps) > 0
     if "friction" in hand_kwargs:
         assert len(plan.frictional_grasps) > 0
+    for g in plan.grasps + plan.frictional_grasps:
+        if "robust_samples" in plan_kwargs:
+            assert g.robustness["samples"] == 8 and 0 <= g.robustness["stable"] <= g.robustness["in_equilibrium"] <= 8
+        else:
+            assert g.robustness is None
 
 
 def test_urdf_hand_plan_equals_cli_plan(tmp_path):

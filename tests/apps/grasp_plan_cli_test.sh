@@ -111,6 +111,17 @@ if [ "$(run "$tmp/mm.obj" --units mm --friction 0.5 --table -0.0032 --top 2 --ca
 else
   fail "export scene in mm: $(cat "$tmp/err")"
 fi
+# Robust metrics (issue 15): per grasp of both lists, the request echoed, the counts consistent.
+if [ "$(run "$mesh" --friction 0.5 --top 2 --candidates 2000 --robust-samples 6 -o "$tmp/robust.json")" -eq 0 ] \
+   && jq -e '.request.robustness.samples == 6 and .request.robustness.position_sigma == 0.005
+             and ([(.grasps + .frictional_grasps)[] | .robustness
+                   | .samples == 6 and .stable <= .in_equilibrium and .in_equilibrium <= 6
+                     and .stable_fraction == .stable / 6 and .ferrari_canny_q10 <= .ferrari_canny_mean] | all)
+             and (.stats.seconds.robustness > 0)' "$tmp/robust.json" >/dev/null; then
+  ok
+else
+  fail "robust metrics: $(cat "$tmp/err") $(jq -c '.grasps[0].robustness' "$tmp/robust.json")"
+fi
 # The object's weight (issue 13): the plan says what it carried, each frictional grasp holds
 # it, and a grasp fed back with its external_load and friction is in equilibrium with it.
 if [ "$(run "$mesh" --friction 0.5 --mass 0.3 --top 2 --candidates 2000 -o "$tmp/load.json")" -eq 0 ] \
@@ -175,6 +186,8 @@ for c in "$tmp/absent.obj|absent.obj" \
          "$mesh --tip-radius -0.01|hand.tip_radius" \
          "$mesh --friction -1|hand.friction" \
          "$mesh --top 0|request.top_k = 0" \
+         "$mesh --robust-samples -2|request.robustness.samples = -2" \
+         "$mesh --robust-samples 5 --robust-friction-sigma -0.1|request.robustness.friction_sigma" \
          "$mesh --hand $tmp/typo.json|typo.json: tip_radus: unknown field" \
          "$mesh --hand $tmp/type.json|type.json: fingers: expected a number" \
          "$mesh --no-such-flag|no-such-flag" \
