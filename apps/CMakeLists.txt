@@ -29,6 +29,10 @@ target_link_libraries(grasp_io PUBLIC grasp::planner grasp::stability grasp::geo
 add_library(grasp_tools STATIC plan_options.cc bench_table.cc bench_dataset.cc bench_runner.cc isolated_import.cc)
 add_library(grasp::tools ALIAS grasp_tools)
 target_link_libraries(grasp_tools PUBLIC grasp::io CLI11::CLI11)
+# The trials' set-up shared by grasp-sim and grasp-bench --simulate (Bullet, via grasp::trial).
+add_library(grasp_trial_setup STATIC trial_setup.cc)
+target_link_libraries(grasp_trial_setup PUBLIC grasp::io grasp::trial PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(grasp_tools PUBLIC grasp_trial_setup)
 # assimp's assert handler, replaced in each executable that links this (assimp_assert.cc).
 add_library(grasp_assimp_assert OBJECT assimp_assert.cc)
 # The heap policy of a planning process (process_heap.h), for executables only.

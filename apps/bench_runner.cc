@@ -1,5 +1,7 @@
 #include "apps/bench_runner.h"
 
+#include "apps/trial_setup.h"
+
 #include <poll.h>
 #include <sched.h>
 #include <signal.h>
@@ -129,7 +131,19 @@ BenchRow RunMesh(long index, const DatasetEntry& entry, const BenchSettings& set
       return row;
     }
     const double load_seconds = SecondsSince(start);
-    FillRowFromPlan(loaded, load_seconds, planner::PlanGrasps(loaded.mesh, settings.hand, settings.request), &row);
+    const planner::GraspPlanResult result = planner::PlanGrasps(loaded.mesh, settings.hand, settings.request);
+    FillRowFromPlan(loaded, load_seconds, result, &row);
+    if (settings.simulate_top > 0) {
+      try {
+        const TrialSetup setup = MakeTrialObject(loaded.mesh, settings.request.mass, settings.request.density,
+                                                 settings.default_density);
+        FillRowFromTrials(SimulateTopGrasps(setup.object, result, settings.hand, settings.simulate_top), &row);
+        if (!setup.report.watertight)
+          row["sim_message"] = "the mesh is not watertight: the trials' volume and inertia are estimates";
+      } catch (const std::invalid_argument& e) {
+        row["sim_message"] = e.what();  // e.g. a mesh without volume: no trials, the plan's row stands
+      }
+    }
     // The baseline after the plan, so that the plan, not the baseline, pays for the fresh
     // process's first page faults: the ratio errs against the planner.
     if (settings.measure_bvh) {

@@ -26,6 +26,11 @@ struct BenchSettings {
   /// Address-space limit of each mesh's process (MiB); 0: none. Beyond it the mesh's row
   /// says "out_of_memory".
   double memory_limit_mib{0};
+  /// With --simulate N: the trials (stability/grasp_trial.h) of each list's first N grasps
+  /// (the sim_* columns); 0: none.
+  int simulate_top{0};
+  /// kg/m³ for the trials when the request has neither mass nor density.
+  double default_density{500};
   std::string settings_id;  ///< SettingsId() of the above.
   std::string dataset_id;   ///< DatasetId() of the whole dataset.
 };

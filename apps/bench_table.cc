@@ -22,7 +22,8 @@ const std::vector<std::string> kStages = [] {
   std::vector<std::string> names;
   for (planner::PlanStage s : {planner::PlanStage::kPrepare, planner::PlanStage::kSites, planner::PlanStage::kGenerate,
                                planner::PlanStage::kRank, planner::PlanStage::kAnalyse,
-                               planner::PlanStage::kRankFrictional, planner::PlanStage::kAnalyseFrictional})
+                               planner::PlanStage::kRankFrictional, planner::PlanStage::kAnalyseFrictional,
+                               planner::PlanStage::kRobustness})
     names.emplace_back(planner::ToString(s));
   return names;
 }();
@@ -45,6 +46,12 @@ std::vector<BenchColumn> MakeColumns() {
     c.push_back({name, T::kInteger});
   c.push_back({"best_ranking_value", T::kNumber});
   c.push_back({"best_frictional_ranking_value", T::kNumber});
+  // grasp-bench --simulate N: the trials of each list's first N grasps.
+  for (const char* name : {"sim_grasps", "sim_grasps_held", "sim_frictional_grasps", "sim_frictional_grasps_held"})
+    c.push_back({name, T::kInteger});
+  for (const char* name : {"sim_trials_held", "sim_frictional_trials_held", "sim_seconds"})
+    c.push_back({name, T::kNumber});
+  c.push_back({"sim_message", T::kText});
   c.push_back({"budget_reached", T::kBool});
   c.push_back({"time_limit_reached", T::kBool});
   c.push_back({"peak_rss_mib", T::kNumber});
@@ -152,6 +159,7 @@ BenchRow EmptyRow(long index, const std::string& file) {
   row["message"] = "";
   row["settings"] = "";
   row["dataset"] = "";
+  row["sim_message"] = "";  // text columns read back from CSV as "", never null
   return row;
 }
 
@@ -210,9 +218,25 @@ void FillRowFromPlan(const geometry::LoadedMesh& loaded, double load_seconds, co
   r["time_limit_reached"] = s.time_limit_reached;
 }
 
+void FillRowFromTrials(const std::pair<ListTrials, ListTrials>& trials, BenchRow* row) {
+  BenchRow& r = *row;
+  auto fraction = [](const ListTrials& t) {
+    return t.trials > 0 ? json(static_cast<double>(t.trials_held) / t.trials) : json(nullptr);
+  };
+  r["sim_grasps"] = trials.first.grasps;
+  r["sim_grasps_held"] = trials.first.grasps_held;
+  r["sim_trials_held"] = fraction(trials.first);
+  if (trials.second.grasps > 0) {
+    r["sim_frictional_grasps"] = trials.second.grasps;
+    r["sim_frictional_grasps_held"] = trials.second.grasps_held;
+    r["sim_frictional_trials_held"] = fraction(trials.second);
+  }
+  r["sim_seconds"] = trials.first.seconds + trials.second.seconds;
+}
+
 std::string SettingsId(const planner::HandModel& hand, const planner::GraspPlanRequest& request,
-                       const geometry::MeshLoadOptions& load) {
-  const json settings{{"hand", HandToJson(hand)},
+                       const geometry::MeshLoadOptions& load, int simulate_top, double default_density) {
+  json settings{{"hand", HandToJson(hand)},
                       {"max_candidates", request.max_candidates},
                       {"top_k", request.top_k},
                       {"seed", request.seed},
@@ -223,6 +247,11 @@ std::string SettingsId(const planner::HandModel& hand, const planner::GraspPlanR
                       {"penetration_tolerance", request.penetration_tolerance},
                       {"min_force_share", request.min_force_share},
                       {"units_scale", load.scale_to_m}};
+  if (request.robustness.samples > 0)
+    settings["robustness"] = {request.robustness.samples, request.robustness.position_sigma,
+                              request.robustness.normal_sigma_deg, request.robustness.curvature_sigma,
+                              request.robustness.friction_sigma};
+  if (simulate_top > 0) settings["simulate"] = {simulate_top, default_density};
   return Hex64(Fnv1a(settings.dump()));
 }
 

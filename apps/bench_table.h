@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "geometry/mesh_loader.h"
+#include "apps/trial_setup.h"
 #include "planner/grasp_planner.h"
 
 namespace grasp::io {
@@ -42,10 +43,17 @@ bool IsFailedRow(const BenchRow& row);
 void FillRowFromPlan(const geometry::LoadedMesh& loaded, double load_seconds,
                      const planner::GraspPlanResult& result, BenchRow* row);
 
+/// Fills the sim_* columns from the trials of a plan's first grasps (frictionless list,
+/// frictional list).
+void FillRowFromTrials(const std::pair<ListTrials, ListTrials>& trials, BenchRow* row);
+
 /// The settings id: a 16-hex-digit hash of the hand, the request fields that change the
 /// output (not the thread count) and the units scale. Rows of one run share it.
+/// `simulate_top` and `default_density` (grasp-bench --simulate) enter it only when
+/// simulate_top > 0, and the robustness settings only when they sample, so runs without them
+/// keep their ids.
 std::string SettingsId(const planner::HandModel& hand, const planner::GraspPlanRequest& request,
-                       const geometry::MeshLoadOptions& load);
+                       const geometry::MeshLoadOptions& load, int simulate_top = 0, double default_density = 0);
 
 /// The dataset id, "<size>:<hash of the listed names>": shards of one dataset share it.
 std::string DatasetId(const std::vector<std::string>& names);

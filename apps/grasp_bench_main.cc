@@ -161,8 +161,8 @@ int main(int argc, char** argv) {
   grasp::io::PlanOptions plan;
   std::string dataset_path, include, out = "grasp-bench.csv", json_path, shard_text = "1/1";
   bool resume = false, overwrite = false, quiet = false, baseline = false;
-  int jobs = 1;
-  double mesh_timeout = 0, memory_limit = 0;
+  int jobs = 1, simulate_top = 0;
+  double mesh_timeout = 0, memory_limit = 0, default_density = 500;
   app.add_option("DATASET", dataset_path,
                  "a directory of meshes (searched recursively), a text file listing mesh paths, or one mesh");
   app.add_option("--include", include, "only the meshes whose name matches this shell pattern, e.g. 'ycb_*.obj'");
@@ -179,6 +179,13 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--memory-limit", memory_limit, "address-space limit per mesh, MiB (default none)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--simulate", simulate_top,
+                 "also run the physics-engine trials (grasp-sim's defaults) of each list's first N grasps: the sim_* "
+                 "columns (default 0: none)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--default-density", default_density,
+                 "kg/m^3 for the trials when neither --mass nor --density is given (default 500)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--quiet,-q", quiet, "no progress bar and no summary");
 
   std::vector<std::string> merge_inputs;
@@ -218,7 +225,10 @@ int main(int argc, char** argv) {
     const std::vector<grasp::io::DatasetEntry> dataset = grasp::io::ListDataset(dataset_path, include);
     std::vector<std::string> names;
     for (const auto& e : dataset) names.push_back(e.name);
-    settings.settings_id = grasp::io::SettingsId(settings.hand, settings.request, settings.load);
+    settings.simulate_top = simulate_top;
+    settings.default_density = default_density;
+    settings.settings_id = grasp::io::SettingsId(settings.hand, settings.request, settings.load, simulate_top,
+                                                 default_density);
     settings.dataset_id = grasp::io::DatasetId(names);
 
     // Rows already finished (--resume), checked to be of this run and this shard.

@@ -17,6 +17,7 @@
 #include "apps/grasp_json.h"
 #include "apps/isolated_import.h"
 #include "apps/plan_json.h"
+#include "apps/trial_setup.h"
 #include "geometry/mesh_validation.h"
 #include "stability/grasp_trial.h"
 
@@ -42,6 +43,8 @@ json OutcomeToJson(const grasp::stability::GraspTrialResult& r, const grasp::sta
   }
   j["per_perturbation"] = per;
   j["settle_displacement"] = {{"translation", r.settle_translation}, {"rotation_deg", r.settle_rotation * 180.0 / kPi}};
+  j["tip_mass"] = r.tip_mass;
+  j["timestep"] = r.timestep;
   j["seconds"] = r.seconds;
   return j;
 }
@@ -57,6 +60,7 @@ int main(int argc, char** argv) {
   double default_density = 500.0;
   int top = 0, threads = 0;
   bool with_friction = false;
+  std::string lists = "both";
   grasp::stability::TrialOptions trial;
   double max_rotation_deg = 5.0;
   app.add_option("PLAN", plan_path, "a plan written by grasp-plan (JSON)")->required();
@@ -84,6 +88,14 @@ int main(int argc, char** argv) {
   app.add_option("--max-rotation-deg", max_rotation_deg, "success bound (deg) on the rotation")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--tip-mass", trial.tip_mass, "kg, each fingertip body (default min(0.02, 0.1 x the object's mass))")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--timestep", trial.timestep,
+                 "s, the engine's step (default min(0.001, 0.25 / the stiffest servo's frequency))")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--lists", lists, "which lists to simulate: grasps, frictional_grasps or both")
+      ->check(CLI::IsMember({"grasps", "frictional_grasps", "both"}))
+      ->capture_default_str();
   app.add_option("--threads", threads, "grasps simulated at once (OpenMP; 0: the default)")
       ->check(CLI::NonNegativeNumber);
   if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-sim")) return *code;
@@ -104,24 +116,15 @@ int main(int argc, char** argv) {
       if (mesh.contains("units_scale") && mesh["units_scale"].is_number())
         load.scale_to_m = mesh["units_scale"].get<double>();
     }
-    grasp::geometry::TriangleMesh mesh = grasp::io::LoadMeshIsolated(mesh_path, load).mesh;
-    const grasp::geometry::MeshReport report = grasp::geometry::OrientAndValidate(&mesh);
-    if (!report.watertight)
-      std::cerr << "grasp-sim: warning: " << mesh_path << ": not watertight: its volume and inertia are estimates\n";
-    const grasp::geometry::MassProperties props = grasp::geometry::CalcMassProperties(mesh);
-
     const json& request = plan.at("request");
-    double m = 0;
-    if (mass) {
-      m = *mass;
-    } else if (request.contains("mass") && request["mass"].is_number()) {
-      m = request["mass"].get<double>();
-    } else {
-      if (!density && request.contains("density") && request["density"].is_number())
-        density = request["density"].get<double>();
-      m = density.value_or(default_density) * props.volume;
-    }
-    const grasp::stability::TrialObject object{mesh, m};
+    if (!mass && request.contains("mass") && request["mass"].is_number()) mass = request["mass"].get<double>();
+    if (request.contains("density") && request["density"].is_number()) density = request["density"].get<double>();
+    const grasp::io::TrialSetup setup = grasp::io::MakeTrialObject(grasp::io::LoadMeshIsolated(mesh_path, load).mesh,
+                                                                   mass, density, default_density);
+    if (!setup.report.watertight)
+      std::cerr << "grasp-sim: warning: " << mesh_path << ": not watertight: its volume and inertia are estimates\n";
+    const grasp::stability::TrialObject& object = setup.object;
+    const double m = object.mass;
 
     // Every grasp to simulate, both lists, in order: read first, so bad input fails before any trial.
     struct Job {
@@ -132,6 +135,7 @@ int main(int argc, char** argv) {
     };
     std::vector<Job> jobs;
     for (const char* list : {"grasps", "frictional_grasps"}) {
+      if (lists != "both" && lists != list) continue;
       const json& grasps = plan.at(list);
       const std::size_t n = top > 0 ? std::min<std::size_t>(grasps.size(), static_cast<std::size_t>(top)) : grasps.size();
       for (std::size_t i = 0; i < n; ++i) {
@@ -160,7 +164,7 @@ int main(int argc, char** argv) {
     }
 
     std::printf("object %s: %.4g kg, volume %.4g m^3; %zu grasps, %d trials each\n", mesh_path.c_str(), m,
-                props.volume, jobs.size(), jobs.empty() ? 0 : static_cast<int>(results[0].trials.size()));
+                setup.volume, jobs.size(), jobs.empty() ? 0 : static_cast<int>(results[0].trials.size()));
     std::printf("%-18s %4s %10s %10s %9s\n", "list", "rank", "ranking", "successes", "seconds");
     for (std::size_t k = 0; k < jobs.size(); ++k) {
       json& g = plan[jobs[k].list][jobs[k].index];

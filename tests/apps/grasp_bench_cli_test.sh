@@ -234,4 +234,26 @@ if [ "$(run --help)" -eq 0 ] && grep -q -- "--resume" "$tmp/out" && grep -q -- "
 else
   fail "--help"
 fi
+# --simulate (issue 15): the trials of each list's first grasp, a settings id of its own; an
+# open mesh is simulated with a sim_message saying its inertia is an estimate, and a flat one
+# (no grasp) has a row with nothing simulated.
+simdata=$tmp/simdata
+mkdir -p "$simdata"
+cp "$shared/ycb_077_rubiks_cube.obj" "$simdata/"
+head -n "$(( $(wc -l <"$shared/ycb_077_rubiks_cube.obj") - 40 ))" "$shared/ycb_077_rubiks_cube.obj" >"$simdata/open_cube.obj"
+printf 'v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0.1 0.1 0\nf 1 2 3\nf 2 4 3\n' >"$simdata/flat.obj"
+if [ "$(run "$simdata" "${opts[@]}" --friction 0.5 --simulate 1 --out "$tmp/sim.csv" --json "$tmp/sim.json")" -eq 0 ] \
+   && jq -e --slurpfile plain "$tmp/all.json" '
+        (.rows | length) == 3 and .rows[0].file == "flat.obj" and .rows[0].sim_grasps == 0
+        and .rows[0].grasps == 0 and .rows[0].sim_frictional_grasps == null
+        and .rows[1].file == "open_cube.obj" and (.rows[1].sim_message | test("not watertight"))
+        and .rows[1].sim_grasps == 1
+        and (.rows[2] | .sim_grasps == 1 and .sim_frictional_grasps == 1 and .sim_grasps_held <= 1
+             and .sim_trials_held >= 0 and .sim_trials_held <= 1 and .sim_frictional_trials_held >= 0
+             and .sim_seconds > 0 and .sim_message == "")
+        and .rows[2].settings != $plain[0].rows[0].settings' "$tmp/sim.json" >/dev/null; then
+  ok
+else
+  fail "--simulate: $(cat "$tmp/err") $(jq -c '.rows[] | {file, sim_grasps, sim_message}' "$tmp/sim.json" 2>&1)"
+fi
 finish

@@ -20,8 +20,18 @@ sims() { jq -c '[.grasps[] | .simulation | select(. != null) | del(.seconds)]' "
   fail "trials: $(jq -c '.grasps[0].simulation' "$tmp/one.json")"
 [ "$(jq -r '.grasps[0].simulation.engine' "$tmp/one.json")" = "bullet-3.24-double" ] && ok || fail "engine"
 [ "$(jq '.grasps[0].simulation.friction' "$tmp/one.json")" = null ] && ok || fail "frictionless list not frictionless"
-grep -qiE 'nan|inf' "$tmp/one.json" && fail "nan or inf in the output" || ok
 grep -qE '^grasps +1 ' "$tmp/out" && ok || fail "no table line: $(cat "$tmp/out")"
+# The defaults as used: a tip a tenth of the object's mass (at most 20 g), a step that resolves its servo.
+jq -e '.grasps[0].simulation | (.tip_mass > 0 and .tip_mass <= 0.02 and .timestep > 0 and .timestep <= 0.001)' \
+  "$tmp/one.json" >/dev/null && ok || fail "tip_mass/timestep: $(jq -c '.grasps[0].simulation' "$tmp/one.json")"
+grep -qiE 'nan|inf' "$tmp/one.json" && fail "nan or inf in the output" || ok
+# --lists: one list only (here the frictional one of a plan with friction; the other keeps no simulation).
+"$plan_bin" "$meshes/ycb_025_mug.obj" --top 1 --friction 0.5 -q -o "$tmp/fplan.json" >/dev/null 2>&1 || fail "grasp-plan --friction"
+[ "$(run "$tmp/fplan.json" "${fast[@]}" --lists frictional_grasps --tip-mass 0.004 --timestep 0.0005 -o "$tmp/f.json")" = 0 ] &&
+  ok || fail "--lists: $(cat "$tmp/err")"
+jq -e '(.grasps | map(select(.simulation != null)) | length) == 0 and .frictional_grasps[0].simulation.friction == 0.5
+       and .frictional_grasps[0].simulation.tip_mass == 0.004 and .frictional_grasps[0].simulation.timestep == 0.0005' \
+  "$tmp/f.json" >/dev/null && ok || fail "--lists frictional_grasps: $(jq -c '[.grasps[0].simulation, .frictional_grasps[0].simulation]' "$tmp/f.json")"
 
 bad() {  # bad NAME PATTERN ARGS...: exit 2, one line on stderr matching PATTERN, no output file
   local name=$1 pattern=$2
@@ -46,5 +56,7 @@ jq '.grasps[1].contacts[0].force |= map(-.)' "$tmp/plan.json" >"$tmp/pull.json"
 bad "pulling finger" "grasps\[1\]\.contacts" "$tmp/pull.json" --top 2
 bad "negative mass" "mass" "$tmp/plan.json" --mass -1
 bad "zero hold time" "hold-time" "$tmp/plan.json" --hold-time 0
+bad "unknown list" "lists" "$tmp/plan.json" --lists some
+bad "unresolved servo" "timestep" "$tmp/plan.json" --timestep 0.05
 [ "$(run --help)" = 0 ] && ok || fail "help"
 finish
