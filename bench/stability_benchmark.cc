@@ -7,6 +7,7 @@
 #include <random>
 
 #include "stability/grasp_analysis.h"
+#include "stability/grasp_quality.h"
 #include "stability/grasp_stiffness.h"
 #include "stability/modal_analysis.h"
 #include "tests/stability/random_grasps.h"
@@ -131,6 +132,19 @@ void BM_GripForceScan(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_GripForceScan)->Arg(3)->Arg(5);
+
+// The Ferrari-Canny epsilon (mu 0.5, 4-sided pyramids): the candidate ranking key the planner does not use,
+// compared with BM_FrictionlessRankingValue (issue 15: epsilon predicts holding best; what would it cost per
+// candidate?). Its exact hull enumerates C(4n, 6) facets: 924 for 3 contacts, 8008 for 4, 38 760 for 5.
+void BM_FerrariCannyEpsilon(benchmark::State& state) {
+  const auto contacts = Grasp(static_cast<int>(state.range(0)));
+  const double L = grasp::stability::CalcCharacteristicLength(contacts, Eigen::Vector3d::Zero());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(grasp::stability::CalcFerrariCanny(contacts, Eigen::Vector3d::Zero(), 0.5, L));
+  }
+}
+BENCHMARK(BM_FerrariCannyEpsilon)->Arg(3)->Arg(4)->Arg(5);
+BENCHMARK(BM_FrictionlessRankingValue)->Arg(4);
 
 }  // namespace
 

@@ -13,7 +13,7 @@ BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo scripts/build.sh \
   -DGRASP_BUILD_BENCHMARKS=OFF -DGRASP_PYTHON=OFF -DGRASP_WERROR=ON
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS="suppressions=$(pwd)/tests/lsan.supp" \
-  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E 'install_consumer|report_browser|robotiq_3f|slurm_cluster|OutputIsTheSameForOneAndTwoThreads|TheFirstGraspsDoNotDependOnTopK|RollingMatchesIntegratedPureRolling'
+  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E 'install_consumer|report_browser|robotiq_3f|slurm_cluster|OutputIsTheSameForOneAndTwoThreads|TheFirstGraspsDoNotDependOnTopK|FiguresDependOnNeitherThreadsNorTopK|RollingMatchesIntegratedPureRolling'
 # Left out, all covered by the Release run of scripts/test.sh:
 # - install_consumer links an uninstrumented consumer against these instrumented libraries;
 # - report_browser is a browser's test of the page (grasp_plan_cli writes a report under
@@ -22,9 +22,9 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 #   checked under the sanitizers by grasp_bench_cli (resume after kill -9 and SIGINT, shards);
 # - three kinds of test whose question is not memory: OutputIsTheSameForOneAndTwoThreads
 #   (determinism; scripts/test-tsan.sh runs the threads under ThreadSanitizer), the top-k
-#   prefix property, and the two RollingMatchesIntegratedPureRolling oracles (about 100 s
-#   here, thousands of evaluations of the same H^r code the other stability tests run
-#   under the sanitizers);
+#   prefix property (of the plans and of their robustness samples), and the two
+#   RollingMatchesIntegratedPureRolling oracles (about 100 s here, thousands of evaluations
+#   of the same H^r code the other stability tests run under the sanitizers);
 # - the Robotiq gripper's grasp re-check took 308 s here against 15 s in Release (its many
 #   failed reaches), a third of this run; the other three hands' re-checks run the same
 #   posing code (pads: the Franka hand; couplings: the Barrett hand).
