@@ -127,39 +127,31 @@ int main(int argc, char** argv) {
     const double m = object.mass;
 
     // Every grasp to simulate, both lists, in order: read first, so bad input fails before any trial.
-    struct Job {
+    struct Where {
       const char* list;
       std::size_t index;
-      std::vector<grasp::stability::Contact> contacts;
-      grasp::stability::TrialOptions options;
     };
-    std::vector<Job> jobs;
+    std::vector<Where> where;
+    std::vector<grasp::io::TrialJob> jobs;
     for (const char* list : {"grasps", "frictional_grasps"}) {
       if (lists != "both" && lists != list) continue;
       const json& grasps = plan.at(list);
       const std::size_t n = top > 0 ? std::min<std::size_t>(grasps.size(), static_cast<std::size_t>(top)) : grasps.size();
       for (std::size_t i = 0; i < n; ++i) {
-        const std::string where = std::string(list) + "[" + std::to_string(i) + "].contacts";
-        Job job{list, i, grasp::io::ReadContactsJson(grasps[i].at("contacts"), plan_path, where), trial};
+        const std::string field = std::string(list) + "[" + std::to_string(i) + "].contacts";
+        grasp::io::TrialJob job{grasp::io::ReadContactsJson(grasps[i].at("contacts"), plan_path, field), trial};
         const bool frictional = std::string(list) == "frictional_grasps";
         if ((frictional || with_friction) && hand.friction) job.options.mu = *hand.friction;
         jobs.push_back(std::move(job));
+        where.push_back({list, i});
       }
     }
-    std::vector<grasp::stability::GraspTrialResult> results(jobs.size());
-    std::vector<std::string> failures(jobs.size());
     if (threads > 0) omp_set_num_threads(threads);
-#pragma omp parallel for schedule(dynamic, 1)
-    for (std::size_t k = 0; k < jobs.size(); ++k) {
-      try {
-        results[k] = grasp::stability::RunGraspTrials(object, jobs[k].contacts, jobs[k].options);
-      } catch (const std::exception& e) {
-        failures[k] = e.what();
-      }
-    }
+    std::vector<std::string> failures;
+    const std::vector<grasp::stability::GraspTrialResult> results = grasp::io::RunTrialJobs(object, jobs, &failures);
     for (std::size_t k = 0; k < jobs.size(); ++k) {
       if (!failures[k].empty())
-        throw std::invalid_argument(plan_path + ": " + jobs[k].list + "[" + std::to_string(jobs[k].index) +
+        throw std::invalid_argument(plan_path + ": " + where[k].list + "[" + std::to_string(where[k].index) +
                                     "]: " + failures[k]);
     }
 
@@ -167,9 +159,9 @@ int main(int argc, char** argv) {
                 setup.volume, jobs.size(), jobs.empty() ? 0 : static_cast<int>(results[0].trials.size()));
     std::printf("%-18s %4s %10s %10s %9s\n", "list", "rank", "ranking", "successes", "seconds");
     for (std::size_t k = 0; k < jobs.size(); ++k) {
-      json& g = plan[jobs[k].list][jobs[k].index];
+      json& g = plan[where[k].list][where[k].index];
       g["simulation"] = OutcomeToJson(results[k], jobs[k].options, m);
-      std::printf("%-18s %4zu %10.3f %6d/%-3zu %9.2f\n", jobs[k].list, jobs[k].index + 1,
+      std::printf("%-18s %4zu %10.3f %6d/%-3zu %9.2f\n", where[k].list, where[k].index + 1,
                   g.value("ranking_value", std::nan("")), results[k].successes, results[k].trials.size(),
                   results[k].seconds);
     }

@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "geometry/mesh_validation.h"
 #include "geometry/triangle_mesh.h"
@@ -24,6 +25,19 @@ struct TrialSetup {
 /// (kg/m³) × its volume, else `default_density` × its volume.
 TrialSetup MakeTrialObject(geometry::TriangleMesh mesh, std::optional<double> mass, std::optional<double> density,
                            double default_density);
+
+/// One grasp's trials to run: its contacts (object frame O) and the options (μ among them).
+struct TrialJob {
+  std::vector<stability::Contact> contacts;
+  stability::TrialOptions options;
+};
+
+/// Runs stability::RunGraspTrials() for every job, OpenMP over jobs; the results are in job
+/// order and do not depend on the thread count. A job that throws leaves an empty result and
+/// its message in (*errors)[k]; the others' messages are empty.
+std::vector<stability::GraspTrialResult> RunTrialJobs(const stability::TrialObject& object,
+                                                      const std::vector<TrialJob>& jobs,
+                                                      std::vector<std::string>* errors);
 
 /// The trials of one list's first grasps, summed.
 struct ListTrials {
