@@ -34,34 +34,42 @@ fcl::Transform3d At(const Eigen::Vector3d& p) {
 
 }  // namespace
 
-/// The object's RSS tree, for a large mesh in parts: its triangles split in space into
-/// kParts groups (by the median of their centroids along the longest side of their box,
-/// recursively), each with a BVHModel of its own, built in parallel (OpenMP tasks). FCL's
+/// The object's RSS tree, for a large mesh in parts and in float: its triangles split in
+/// space into kParts groups (by the median of their centroids along the longest side of their
+/// box, recursively), each with a BVHModel of its own, built in parallel (OpenMP tasks). FCL's
 /// build is serial and was most of preparing a 1M-triangle mesh (4-5 s of 6-7). A query
 /// visits every part; its answer is a single tree's, since distances and hits are decided
 /// triangle by triangle and each triangle is in one part (plans compared, BENCHMARKS.md
-/// issue 17; clearance_test.cc). A mesh under kMinTrianglesToSplit stays one tree: at 16k
-/// triangles four parts made the fingertip and link queries 1.2× and 1.9× slower and saved
-/// nothing (the surface tools, built beside the tree, take as long).
+/// issue 17; clearance_test.cc). The parts' trees are in float: 72-byte nodes instead of
+/// 136, 2n - 1 of them, the largest block of a large plan's memory (285 of 538 MB at 1M
+/// triangles); distances then carry float's rounding, about 1e-8 m on an object of 0.1 m
+/// (tested against brute force). A mesh under kLargeMesh triangles stays one tree in double,
+/// its answers exact to double: at 16k triangles four parts made the fingertip and link
+/// queries 1.2× and 1.9× slower and saved nothing (the surface tools, built beside the tree,
+/// take as long).
 struct ClearanceChecker::Fcl {
   static constexpr int kParts = 4;
-  static constexpr Eigen::Index kMinTrianglesToSplit = 100000;
+  static constexpr Eigen::Index kLargeMesh = 100000;
 
+  template <typename S>
   struct Part {
-    std::shared_ptr<ObjectBvh> bvh;  // in O: every query's pose is in O
+    std::shared_ptr<ObjectBvh<S>> bvh;  // in O: every query's pose is in O
     // The mesh's face index of each of its triangles (ascending) and vertex index of each of
     // its vertices; both empty for a mesh left whole, whose tree holds them in the mesh's order.
     std::vector<int> faces;
     std::vector<int> vertices;
   };
-  std::vector<Part> parts;
+  // One of the two is filled: the whole tree in double, or the large mesh's parts in float.
+  std::vector<Part<double>> parts;
+  std::vector<Part<float>> float_parts;
   int num_faces{0};
   int num_vertices{0};
-  // The object as one OBBRSS tree of the whole mesh in its own face order, built on the
-  // first query of a link mesh (BodyBvh).
+  // The object as one OBBRSS tree of the whole mesh in its own face order (in double, of the
+  // trees' vertices), built on the first query of a link mesh (BodyBvh).
   std::once_flag body_tree_once;
   std::shared_ptr<BodyBvh> body_tree;
   fcl::Sphered point{0.0};
+  fcl::Spheref float_point{0.0f};
 
   /// `faces` split in space into `count` groups of about equal size, appended to `groups`.
   static void Split(const Eigen::MatrixX3d& centroid, std::vector<int> faces, int count,
@@ -90,11 +98,12 @@ struct ClearanceChecker::Fcl {
   }
 
   /// The tree of a group of faces, over its own vertices, in the mesh's face order.
-  static Part Build(const TriangleMesh& mesh, std::vector<int> faces) {
-    Part part;
+  template <typename S>
+  static Part<S> Build(const TriangleMesh& mesh, std::vector<int> faces) {
+    Part<S> part;
     std::sort(faces.begin(), faces.end());
     std::vector<int> local(static_cast<std::size_t>(mesh.num_vertices()), -1);
-    std::vector<fcl::Vector3d> vertices;
+    std::vector<fcl::Vector3<S>> vertices;
     std::vector<fcl::Triangle> triangles;
     triangles.reserve(faces.size());
     for (const int f : faces) {
@@ -104,13 +113,13 @@ struct ClearanceChecker::Fcl {
         if (local[v] < 0) {
           local[v] = static_cast<int>(part.vertices.size());
           part.vertices.push_back(v);
-          vertices.emplace_back(mesh.V.row(v).transpose());
+          vertices.emplace_back(mesh.V.row(v).transpose().template cast<S>());
         }
         corner[k] = local[v];
       }
       triangles.emplace_back(corner[0], corner[1], corner[2]);
     }
-    part.bvh = BuildBvh<ObjectBvh>(std::move(vertices), std::move(triangles));
+    part.bvh = BuildBvh<ObjectBvh<S>>(std::move(vertices), std::move(triangles));
     part.faces = std::move(faces);
     return part;
   }
@@ -118,9 +127,10 @@ struct ClearanceChecker::Fcl {
   explicit Fcl(const TriangleMesh& mesh)
       : num_faces(static_cast<int>(mesh.num_faces())), num_vertices(static_cast<int>(mesh.num_vertices())) {
     point.computeLocalAABB();
-    if (mesh.num_faces() < kMinTrianglesToSplit) {
-      Part whole;
-      whole.bvh = BuildBvh<ObjectBvh>(mesh);
+    float_point.computeLocalAABB();
+    if (mesh.num_faces() < kLargeMesh) {
+      Part<double> whole;
+      whole.bvh = BuildBvh<ObjectBvh<double>>(mesh);
       parts.push_back(std::move(whole));
       return;
     }
@@ -133,7 +143,7 @@ struct ClearanceChecker::Fcl {
       for (std::size_t f = 0; f < all.size(); ++f) all[f] = static_cast<int>(f);
       Split(centroid, std::move(all), kParts, &groups);
     }
-    parts.resize(groups.size());
+    float_parts.resize(groups.size());
     // Tasks: inside a parallel region (ObjectModel's) the team's idle threads take them;
     // outside one they run in turn. An exception must not leave a task: each keeps its own.
     // Named shared: a task would otherwise get its own copies of these locals (and of the
@@ -142,7 +152,7 @@ struct ClearanceChecker::Fcl {
 #pragma omp taskloop grainsize(1) shared(mesh, groups, failure)
     for (std::size_t k = 0; k < groups.size(); ++k) {
       try {
-        parts[k] = Build(mesh, std::move(groups[k]));
+        float_parts[k] = Build<float>(mesh, std::move(groups[k]));
       } catch (...) {
         failure[k] = std::current_exception();
       }
@@ -151,20 +161,41 @@ struct ClearanceChecker::Fcl {
       if (e) std::rethrow_exception(e);
   }
 
-  /// The smallest distance from the point sphere at X to the object, or `bound` if none is
-  /// nearer: FCL keeps the result's preset distance and prunes what is farther, so each part
+  /// The smallest distance from the point sphere at X to the parts' triangles, lowered from
+  /// `*best`: FCL keeps the result's preset distance and prunes what is farther, so each part
   /// after the first starts from the best so far.
-  double Distance(const fcl::Transform3d& X, double bound) const {
-    fcl::DistanceRequestd request;
-    fcl::DistanceResultd result;
-    result.min_distance = bound;
-    for (const Part& part : parts) fcl::distance(&point, X, part.bvh.get(), fcl::Transform3d::Identity(), request, result);
-    return result.min_distance;
+  template <typename S>
+  static void Distance(const fcl::Sphere<S>& point, const std::vector<Part<S>>& parts, const Eigen::Vector3d& p,
+                       S* best) {
+    fcl::DistanceRequest<S> request;
+    fcl::DistanceResult<S> result;
+    result.min_distance = *best;
+    fcl::Transform3<S> X = fcl::Transform3<S>::Identity();
+    X.translation() = p.cast<S>();
+    for (const Part<S>& part : parts)
+      fcl::distance(&point, X, part.bvh.get(), fcl::Transform3<S>::Identity(), request, result);
+    *best = result.min_distance;
   }
 
-  bool Hits(const Placed& shape) const {
-    for (const Part& part : parts)
-      if (Collide(shape, {part.bvh.get(), fcl::Transform3d::Identity()})) return true;
+  /// The smallest distance from p to the object, or a value ≥ `bound` if none is nearer.
+  double Distance(const Eigen::Vector3d& p, double bound) const {
+    double best = bound;
+    Distance(point, parts, p, &best);
+    if (!float_parts.empty()) {
+      // The preset rounded up, never down: a triangle farther than `bound` is never reported
+      // nearer than it.
+      float preset = static_cast<float>(std::min(bound, static_cast<double>(std::numeric_limits<float>::max())));
+      if (static_cast<double>(preset) < bound) preset = std::nextafter(preset, std::numeric_limits<float>::infinity());
+      Distance(float_point, float_parts, p, &preset);
+      best = std::min(best, static_cast<double>(preset));
+    }
+    return best;
+  }
+
+  template <typename S>
+  static bool Hits(const std::vector<Part<S>>& parts, const PlacedIn<S>& shape) {
+    for (const Part<S>& part : parts)
+      if (Collide(shape, {part.bvh.get(), fcl::Transform3<S>::Identity()})) return true;
     return false;
   }
 
@@ -173,16 +204,18 @@ struct ClearanceChecker::Fcl {
     std::call_once(body_tree_once, [this] {
       std::vector<fcl::Vector3d> vertices(static_cast<std::size_t>(num_vertices));
       std::vector<fcl::Triangle> triangles(static_cast<std::size_t>(num_faces));
-      for (const Part& part : parts) {
-        const ObjectBvh& bvh = *part.bvh;
+      auto gather = [&](const auto& part) {
+        const auto& bvh = *part.bvh;
         auto vertex = [&](std::size_t v) { return part.vertices.empty() ? static_cast<int>(v) : part.vertices[v]; };
-        for (int v = 0; v < bvh.num_vertices; ++v) vertices[vertex(v)] = bvh.vertices[v];
+        for (int v = 0; v < bvh.num_vertices; ++v) vertices[vertex(v)] = bvh.vertices[v].template cast<double>();
         for (int t = 0; t < bvh.num_tris; ++t) {
           const fcl::Triangle& local = bvh.tri_indices[t];
           triangles[part.faces.empty() ? t : part.faces[t]] =
               fcl::Triangle(vertex(local[0]), vertex(local[1]), vertex(local[2]));
         }
-      }
+      };
+      for (const Part<double>& part : parts) gather(part);
+      for (const Part<float>& part : float_parts) gather(part);
       body_tree = BuildBvh<BodyBvh>(std::move(vertices), std::move(triangles));
     });
     return {body_tree.get(), fcl::Transform3d::Identity()};
@@ -194,7 +227,7 @@ ClearanceChecker::ClearanceChecker(const TriangleMesh& mesh) : fcl_(std::make_un
 ClearanceChecker::~ClearanceChecker() = default;
 
 double ClearanceChecker::DistanceToSurface(const Eigen::Vector3d& p) const {
-  return fcl_->Distance(At(p), std::numeric_limits<double>::max());
+  return fcl_->Distance(p, std::numeric_limits<double>::max());
 }
 
 bool ClearanceChecker::FingertipPenetrates(const Eigen::Vector3d& p_OC, const Eigen::Vector3d& nhat, double r,
@@ -204,19 +237,25 @@ bool ClearanceChecker::FingertipPenetrates(const Eigen::Vector3d& p_OC, const Ei
   // FCL keeps a preset result and prunes every bounding volume at least this far away; the
   // result only drops below the bound if some triangle is closer (checked against brute
   // force in clearance_test.cc, and on the 36 YCB meshes: no disagreement in 18000 queries).
-  return fcl_->Distance(At(p_OC + r * nhat), bound) < bound;
+  return fcl_->Distance(p_OC + r * nhat, bound) < bound;
 }
 
 bool ClearanceChecker::LinkHits(const Eigen::Vector3d& c_O, const Eigen::Vector3d& approach, double radius,
                                 double length) const {
-  const Eigen::Vector3d end = c_O + length * approach;
-  const fcl::Capsuled capsule(radius, length);
-  return fcl_->Hits({&capsule, CapsulePose(c_O, end)});
+  const fcl::Transform3d X = CapsulePose(c_O, c_O + length * approach);
+  if (fcl_->float_parts.empty()) {
+    const fcl::Capsuled capsule(radius, length);
+    return Fcl::Hits(fcl_->parts, Placed{&capsule, X});
+  }
+  const fcl::Capsulef capsule(static_cast<float>(radius), static_cast<float>(length));
+  return Fcl::Hits(fcl_->float_parts, PlacedIn<float>{&capsule, X.cast<float>()});
 }
 
 bool ClearanceChecker::BodyHits(const CollisionShape& body, const Eigen::Isometry3d& X_OS) const {
   const Placed placed{body.impl().fcl.get(), ToFcl(X_OS)};
-  return body.kind() == CollisionShape::Kind::kMesh ? Collide(placed, fcl_->BodyTree()) : fcl_->Hits(placed);
+  if (body.kind() == CollisionShape::Kind::kMesh) return Collide(placed, fcl_->BodyTree());
+  if (fcl_->float_parts.empty()) return Fcl::Hits(fcl_->parts, placed);
+  return Fcl::Hits(fcl_->float_parts, PlacedIn<float>{body.impl().fcl_float.get(), placed.X.cast<float>()});
 }
 
 std::vector<Eigen::Vector3d> ClearanceChecker::BodyContacts(const CollisionShape& body, const Eigen::Isometry3d& X_OS,
@@ -226,19 +265,26 @@ std::vector<Eigen::Vector3d> ClearanceChecker::BodyContacts(const CollisionShape
   const std::size_t limit = static_cast<std::size_t>(std::max(1, max_contacts));
   const Placed placed{body.impl().fcl.get(), ToFcl(X_OS)};
   std::vector<Eigen::Vector3d> points;
-  auto collect = [&](const Placed& target) {
-    fcl::CollisionRequestd request(limit - points.size(), /*enable_contact=*/true);
-    fcl::CollisionResultd result;
-    fcl::collide(placed.geometry, placed.X, target.geometry, target.X, request, result);
-    for (std::size_t i = 0; i < result.numContacts(); ++i) points.push_back(result.getContact(i).pos);
+  auto collect = [&](const auto& shape, const auto& target) {
+    using S = typename std::decay_t<decltype(shape.X)>::Scalar;
+    fcl::CollisionRequest<S> request(limit - points.size(), /*enable_contact=*/true);
+    fcl::CollisionResult<S> result;
+    fcl::collide(shape.geometry, shape.X, target.geometry, target.X, request, result);
+    for (std::size_t i = 0; i < result.numContacts(); ++i)
+      points.push_back(result.getContact(i).pos.template cast<double>());
   };
   if (body.kind() == CollisionShape::Kind::kMesh) {
-    collect(fcl_->BodyTree());
-  } else {
-    for (const Fcl::Part& part : fcl_->parts) {
-      if (points.size() >= limit) break;
-      collect({part.bvh.get(), fcl::Transform3d::Identity()});
-    }
+    collect(placed, fcl_->BodyTree());
+    return points;
+  }
+  for (const Fcl::Part<double>& part : fcl_->parts) {
+    if (points.size() >= limit) break;
+    collect(placed, Placed{part.bvh.get(), fcl::Transform3d::Identity()});
+  }
+  const PlacedIn<float> float_placed{body.impl().fcl_float.get(), placed.X.cast<float>()};
+  for (const Fcl::Part<float>& part : fcl_->float_parts) {
+    if (points.size() >= limit) break;
+    collect(float_placed, PlacedIn<float>{part.bvh.get(), fcl::Transform3f::Identity()});
   }
   return points;
 }

@@ -19,6 +19,8 @@ class ClearanceChecker {
  public:
   /// Builds FCL's BVHModel<RSS> of the mesh (m, in O; the mesh is copied), and on the first
   /// query of a link mesh an OBBRSS one (FCL collides two meshes in one volume type only).
+  /// A mesh of 100k triangles or more gets four trees in float, built in parallel: its
+  /// distances are then exact to float's rounding (about 1e-8 m at 0.1 m), not double's.
   explicit ClearanceChecker(const TriangleMesh& mesh);
   ~ClearanceChecker();
   ClearanceChecker(const ClearanceChecker&) = delete;

@@ -80,7 +80,8 @@ TriangleMesh BoxTriangles(const Eigen::Vector3d& size) {
 
 /// An FCL primitive with its local AABB computed once, here: queries only read it (FCL would
 /// otherwise write it into the shared geometry per query; collision_shape_impl.h, Placed).
-std::shared_ptr<fcl::CollisionGeometryd> Primitive(std::shared_ptr<fcl::CollisionGeometryd> shape) {
+template <typename S>
+std::shared_ptr<fcl::CollisionGeometry<S>> Primitive(std::shared_ptr<fcl::CollisionGeometry<S>> shape) {
   shape->computeLocalAABB();
   return shape;
 }
@@ -91,7 +92,8 @@ CollisionShape CollisionShape::Sphere(double radius) {
   CheckSize(radius, "sphere radius");
   auto impl = std::make_shared<Impl>();
   impl->kind = Kind::kSphere;
-  impl->fcl = Primitive(std::make_shared<fcl::Sphered>(radius));
+  impl->fcl = Primitive<double>(std::make_shared<fcl::Sphered>(radius));
+  impl->fcl_float = Primitive<float>(std::make_shared<fcl::Spheref>(static_cast<float>(radius)));
   impl->triangles = Revolved(radius, 0, false);
   return CollisionShape(std::move(impl));
 }
@@ -100,7 +102,8 @@ CollisionShape CollisionShape::Box(const Eigen::Vector3d& size) {
   for (int i = 0; i < 3; ++i) CheckSize(size[i], "box size");
   auto impl = std::make_shared<Impl>();
   impl->kind = Kind::kBox;
-  impl->fcl = Primitive(std::make_shared<fcl::Boxd>(size));
+  impl->fcl = Primitive<double>(std::make_shared<fcl::Boxd>(size));
+  impl->fcl_float = Primitive<float>(std::make_shared<fcl::Boxf>(size.cast<float>()));
   impl->triangles = BoxTriangles(size);
   return CollisionShape(std::move(impl));
 }
@@ -110,7 +113,9 @@ CollisionShape CollisionShape::Cylinder(double radius, double length) {
   CheckSize(length, "cylinder length");
   auto impl = std::make_shared<Impl>();
   impl->kind = Kind::kCylinder;
-  impl->fcl = Primitive(std::make_shared<fcl::Cylinderd>(radius, length));
+  impl->fcl = Primitive<double>(std::make_shared<fcl::Cylinderd>(radius, length));
+  impl->fcl_float =
+      Primitive<float>(std::make_shared<fcl::Cylinderf>(static_cast<float>(radius), static_cast<float>(length)));
   impl->triangles = Revolved(radius, length, true);
   return CollisionShape(std::move(impl));
 }
@@ -130,7 +135,7 @@ const TriangleMesh& CollisionShape::triangles() const { return impl_->triangles;
 
 bool BodiesCollide(const CollisionShape& a, const Eigen::Isometry3d& X_a, const CollisionShape& b,
                    const Eigen::Isometry3d& X_b) {
-  return Collide({a.impl().fcl.get(), ToFcl(X_a)}, {b.impl().fcl.get(), ToFcl(X_b)});
+  return Collide(Placed{a.impl().fcl.get(), ToFcl(X_a)}, Placed{b.impl().fcl.get(), ToFcl(X_b)});
 }
 
 }  // namespace grasp::geometry

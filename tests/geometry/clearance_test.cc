@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <random>
 #include <thread>
 
@@ -194,26 +195,33 @@ TEST(ClearanceTest, LinkMeshAgreesWithItsPrimitive) {
 }
 
 // A mesh of 100k triangles or more is checked in parts (one tree per quarter, built in
-// parallel): every query must still answer as brute force over all triangles, and a body's
-// contacts must be found whichever part they lie in.
+// parallel) in float: every query must still answer as brute force over all triangles in
+// double, to float's rounding at the object's size (0.07 m × 2^-24 = 4e-9 m per rounded
+// coordinate), and a body's contacts must be found whichever part they lie in.
 TEST(ClearanceTest, ALargeMeshInPartsAnswersAsBruteForce) {
   TriangleMesh torus = testing::MakeTorus(0.05, 0.02, 400, 150);  // 120 000 triangles
   OrientAndValidate(&torus);
   ASSERT_GE(torus.num_faces(), 100000);
   const ClearanceChecker checker(torus);
   const CurvatureEstimator curvature(torus);
+  const double tolerance = 2e-8;  // m
   int checked = 0, penetrating = 0;
+  double worst = 0;
   for (const auto& s : SampleSurfaceUniform(torus, 80, 12)) {
     const Vector3d n = curvature.At(s.p_OS).nhat;
     for (double r : {0.005, 0.02, 0.04}) {
       const double brute = BruteDistance(torus, s.p_OS + r * n);
-      EXPECT_NEAR(checker.DistanceToSurface(s.p_OS + r * n), brute, 1e-9);
-      if (std::abs(brute - (r - 1e-4)) < 1e-9) continue;
+      const double distance = checker.DistanceToSurface(s.p_OS + r * n);
+      EXPECT_NEAR(distance, brute, tolerance);
+      worst = std::max(worst, std::abs(distance - brute));
+      if (std::abs(brute - (r - 1e-4)) < tolerance) continue;
       EXPECT_EQ(checker.FingertipPenetrates(s.p_OS, n, r, 1e-4), brute < r - 1e-4);
       ++checked;
       penetrating += brute < r - 1e-4;
     }
   }
+  EXPECT_GT(worst, 1e-9);  // the trees are in float: in double every distance here is within 1e-9
+  std::printf("large mesh: worst distance error %.3g m\n", worst);
   EXPECT_GT(checked, 200);
   EXPECT_GT(penetrating, 5);  // tips in the hole reach across it
   std::mt19937_64 rng(13);
