@@ -4,11 +4,15 @@
 
 // FCL's templates instantiated in float (the large-mesh trees) trip GCC 12's
 // -Wmaybe-uninitialized inside FCL's own convexHalfspaceIntersect (a vertex it sets before
-// use): silenced for FCL's headers only.
+// use): silenced for FCL's headers only (clang has no such warning).
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <fcl/fcl.h>
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 
 #include <memory>
 #include <utility>
