@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
+#include <string>
 
 #include "geometry/surface_point_geometry.h"
 
@@ -24,12 +26,11 @@ const char* ToString(SiteRejection reason) {
 
 namespace {
 
-ContactSite Prepare(const geometry::SurfaceSample& sample, const SiteTools& tools, const HandModel& hand,
-                    const std::optional<geometry::SupportPlane>& table, double delta) {
+ContactSite Prepare(const geometry::SurfaceSample& sample, const geometry::SurfaceCurvature& curvature,
+                    const SiteTools& tools, const HandModel& hand, const std::optional<geometry::SupportPlane>& table,
+                    double delta) {
   // The point is on a face already (a surface sample): no projection needed.
   const Eigen::Vector3d& point = sample.p_OS;
-  const Eigen::Vector3d facing = geometry::FaceNormal(tools.mesh, sample.face);
-  const geometry::SurfaceCurvature curvature = tools.curvature.At(point, &facing);
   ContactSite site;
   site.p_OC = point;
   site.nhat_C = curvature.nhat;
@@ -101,14 +102,19 @@ std::vector<Eigen::Vector3d> LinkAxisCandidates(const Eigen::Vector3d& nhat, con
   return axes;
 }
 
-std::vector<ContactSite> PrepareContactSites(const std::vector<geometry::SurfaceSample>& points, const SiteTools& tools,
-                                             const HandModel& hand, double penetration_tolerance) {
+std::vector<ContactSite> PrepareContactSites(const std::vector<geometry::SurfaceSample>& points,
+                                             const std::vector<geometry::SurfaceCurvature>& curvature,
+                                             const SiteTools& tools, const HandModel& hand,
+                                             double penetration_tolerance) {
+  if (curvature.size() != points.size())
+    throw std::invalid_argument("PrepareContactSites: " + std::to_string(curvature.size()) + " curvature fits for " +
+                                std::to_string(points.size()) + " samples");
   std::optional<geometry::SupportPlane> table;
   if (hand.table) table.emplace(hand.table->nhat, hand.table->offset);
   std::vector<ContactSite> sites(points.size());
   const long n = static_cast<long>(points.size());
 #pragma omp parallel for schedule(dynamic, 16)
-  for (long i = 0; i < n; ++i) sites[i] = Prepare(points[i], tools, hand, table, penetration_tolerance);
+  for (long i = 0; i < n; ++i) sites[i] = Prepare(points[i], curvature[i], tools, hand, table, penetration_tolerance);
   return sites;
 }
 
@@ -116,13 +122,19 @@ SampledSites SampleContactSites(const ObjectModel& object, const HandModel& hand
                                 std::uint64_t seed, double penetration_tolerance,
                                 const std::optional<std::chrono::steady_clock::time_point>& deadline) {
   const std::vector<geometry::SurfaceSample> points = object.surface_samples(spacing, seed);
+  // Fitted while the object was prepared, for the spacing and seed it presampled; else here,
+  // a block at a time.
+  const std::vector<geometry::SurfaceCurvature> fitted = object.presampled_curvatures(spacing, seed);
   const SiteTools tools{object.mesh(), object.query(), object.curvature(), object.clearance()};
   SampledSites out;
   constexpr std::size_t kBlock = 256;
   for (std::size_t begin = 0; begin < points.size(); begin += kBlock) {
-    const std::vector<geometry::SurfaceSample> block(
-        points.begin() + static_cast<long>(begin), points.begin() + static_cast<long>(std::min(points.size(), begin + kBlock)));
-    const std::vector<ContactSite> done = PrepareContactSites(block, tools, hand, penetration_tolerance);
+    const auto from = static_cast<long>(begin), to = static_cast<long>(std::min(points.size(), begin + kBlock));
+    const std::vector<geometry::SurfaceSample> block(points.begin() + from, points.begin() + to);
+    const std::vector<geometry::SurfaceCurvature> curvature =
+        fitted.size() == points.size() ? std::vector<geometry::SurfaceCurvature>(fitted.begin() + from, fitted.begin() + to)
+                                       : CurvatureAtSamples(object.mesh(), object.curvature(), block);
+    const std::vector<ContactSite> done = PrepareContactSites(block, curvature, tools, hand, penetration_tolerance);
     out.sites.insert(out.sites.end(), done.begin(), done.end());
     if (deadline && std::chrono::steady_clock::now() > *deadline) {
       out.time_limit_reached = true;

@@ -73,19 +73,22 @@ struct SiteTools {
   const geometry::ClearanceChecker& clearance;
 };
 
-/// Describes the surface at each point and decides whether a finger of `hand` fits there
-/// (OpenMP-parallel; the result does not depend on the thread count).
+/// Decides at each point whether a finger of `hand` fits there (OpenMP-parallel; the result
+/// does not depend on the thread count).
 /// @param samples  points on the mesh's faces (m, in O) with their faces, e.g. from
 ///   geometry::SampleSurfacePoissonDisk(); used as they are, not projected.
+/// @param curvature  the surface fitted at each sample, CurvatureAtSamples() (same size).
 /// @param penetration_tolerance  δ (m) ≥ 0: how deep the fingertip may cut into faces
 ///   near its contact (faceting).
 std::vector<ContactSite> PrepareContactSites(const std::vector<geometry::SurfaceSample>& samples,
-                                             const SiteTools& tools,
-                                             const HandModel& hand, double penetration_tolerance);
+                                             const std::vector<geometry::SurfaceCurvature>& curvature,
+                                             const SiteTools& tools, const HandModel& hand,
+                                             double penetration_tolerance);
 
 /// The sites stage: Poisson-disk samples of spacing `spacing` (m) on the object's surface
-/// (seeded), each described and checked once (PrepareContactSites()), in blocks of a few
-/// hundred so that the deadline is checked between them.
+/// (seeded), each described once (the object's presampled curvature fits, or
+/// CurvatureAtSamples()) and checked once (PrepareContactSites()), in blocks of a few hundred
+/// so that the deadline is checked between them.
 struct SampledSites {
   std::vector<ContactSite> sites;
   bool time_limit_reached{false};  ///< the deadline passed; `sites` holds those done by then.

@@ -11,8 +11,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <omp.h>
+
 #include "geometry/mesh_loader.h"
 #include "geometry/mesh_subdivision.h"
+#include "geometry/surface_point_geometry.h"
 
 namespace grasp::planner {
 namespace {
@@ -29,6 +32,25 @@ double SmallestPrincipalExtent(const geometry::TriangleMesh& mesh) {
 
 }  // namespace
 
+std::vector<geometry::SurfaceCurvature> CurvatureAtSamples(const geometry::TriangleMesh& mesh,
+                                                           const geometry::CurvatureEstimator& estimator,
+                                                           const std::vector<geometry::SurfaceSample>& samples) {
+  std::vector<geometry::SurfaceCurvature> out(samples.size());
+  const long n = static_cast<long>(samples.size());
+  auto describe = [&](long i) {
+    const Eigen::Vector3d facing = geometry::FaceNormal(mesh, samples[i].face);
+    out[i] = estimator.At(samples[i].p_OS, &facing);
+  };
+  if (omp_in_parallel()) {
+#pragma omp taskloop grainsize(32) shared(describe)
+    for (long i = 0; i < n; ++i) describe(i);
+  } else {
+#pragma omp parallel for schedule(dynamic, 16)
+    for (long i = 0; i < n; ++i) describe(i);
+  }
+  return out;
+}
+
 struct ObjectModel::Tools {
   geometry::TriangleMesh mesh;
   geometry::MeshReport report;
@@ -41,6 +63,8 @@ struct ObjectModel::Tools {
   // (the same spacing and seed give the same samples, so a re-plan draws none).
   mutable std::mutex samples_mutex;
   mutable std::map<std::pair<double, std::uint64_t>, std::vector<geometry::SurfaceSample>> samples;
+  // CurvatureAtSamples() of the presampled ones, under their key (written only while preparing).
+  std::map<std::pair<double, std::uint64_t>, std::vector<geometry::SurfaceCurvature>> presampled_curvatures;
 };
 
 ObjectModel::ObjectModel(const geometry::TriangleMesh& input, const ObjectOptions& options)
@@ -71,9 +95,10 @@ ObjectModel::ObjectModel(const geometry::TriangleMesh& input, const ObjectOption
         t.query.emplace(t.mesh);
         t.curvature.emplace(t.mesh);
         if (options.presample_spacing) {
-          const double spacing = options.presample_spacing(t.report);
-          t.samples[{spacing, options.presample_seed}] =
-              geometry::SampleSurfacePoissonDisk(t.mesh, spacing, options.presample_seed);
+          const std::pair<double, std::uint64_t> key{options.presample_spacing(t.report), options.presample_seed};
+          const std::vector<geometry::SurfaceSample>& samples = t.samples[key] =
+              geometry::SampleSurfacePoissonDisk(t.mesh, key.first, key.second);
+          t.presampled_curvatures[key] = CurvatureAtSamples(t.mesh, *t.curvature, samples);
         }
       } catch (...) {
         failure[1] = std::current_exception();
@@ -102,6 +127,11 @@ std::vector<geometry::SurfaceSample> ObjectModel::surface_samples(double spacing
   auto [at, inserted] = tools_->samples.try_emplace({spacing, seed});
   if (inserted) at->second = geometry::SampleSurfacePoissonDisk(tools_->mesh, spacing, seed);
   return at->second;
+}
+
+std::vector<geometry::SurfaceCurvature> ObjectModel::presampled_curvatures(double spacing, std::uint64_t seed) const {
+  const auto at = tools_->presampled_curvatures.find({spacing, seed});
+  return at == tools_->presampled_curvatures.end() ? std::vector<geometry::SurfaceCurvature>{} : at->second;
 }
 
 bool ObjectModel::plannable() const { return tools_->clearance.has_value(); }

@@ -28,10 +28,11 @@ struct ObjectOptions {
   /// the contact sites have vertices near them and the fits stay within one face. A plan
   /// from a mesh passes the hand's tip radius; 0.01 m suits fingertips of 10 mm and more.
   double max_mean_edge{0.01};
-  /// When set, also draw Poisson-disk surface samples while the FCL BVH is built, where
-  /// they cost no wall time: of the spacing (m) this gives for the prepared mesh's report
-  /// (its area), with presample_seed. A plan with the same spacing and seed takes them from
-  /// the object (surface_samples()). PlanGrasps() from a mesh sets it.
+  /// When set, also draw Poisson-disk surface samples, and fit the curvature at each, while
+  /// the FCL BVH is built, where they cost no wall time: of the spacing (m) this gives for the
+  /// prepared mesh's report (its area), with presample_seed. A plan with the same spacing and
+  /// seed takes them from the object (surface_samples(), presampled_curvatures()).
+  /// PlanGrasps() from a mesh sets it.
   std::function<double(const geometry::MeshReport&)> presample_spacing;
   std::uint64_t presample_seed{1};
 };
@@ -77,6 +78,9 @@ class ObjectModel {
   /// presampled ones included, ObjectOptions::presample_spacing), so a re-plan draws none.
   /// Thread-safe (a mutex guards the kept samples).
   std::vector<geometry::SurfaceSample> surface_samples(double spacing, std::uint64_t seed) const;
+  /// CurvatureAtSamples() of the presampled surface_samples(spacing, seed), in their order,
+  /// fitted while the BVH was built; empty for any other spacing or seed. Thread-safe.
+  std::vector<geometry::SurfaceCurvature> presampled_curvatures(double spacing, std::uint64_t seed) const;
 
   /// @pre plannable().
   const geometry::SurfaceQuery& query() const;
@@ -87,5 +91,14 @@ class ObjectModel {
   struct Tools;
   std::unique_ptr<Tools> tools_;
 };
+
+/// The fitted surface at each sample: CurvatureEstimator::At at its point, with its face's
+/// normal as the facing hint (m, 1/m, in O). What a contact site starts from, and the same for
+/// every hand: done once per sample. OpenMP-parallel: as tasks inside a parallel region (the
+/// prepare stage's, where the thread that builds the FCL tree joins in when it is done), else
+/// in a region of its own; the result does not depend on the thread count.
+std::vector<geometry::SurfaceCurvature> CurvatureAtSamples(const geometry::TriangleMesh& mesh,
+                                                           const geometry::CurvatureEstimator& estimator,
+                                                           const std::vector<geometry::SurfaceSample>& samples);
 
 }  // namespace grasp::planner

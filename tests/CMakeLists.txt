@@ -73,6 +73,7 @@ foreach(stage hand_model force_balance surface_refinement contact_sets contact_s
   grasp_add_planner_test(${stage}_test planner/${stage}_test.cc)
 endforeach()
 target_link_libraries(concurrent_plans_test PRIVATE grasp::tools)  # the hand file reader
+target_link_libraries(object_model_test PRIVATE OpenMP::OpenMP_CXX)  # sets the thread count
 target_compile_definitions(concurrent_plans_test PRIVATE GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Real hands: re-checked with the test's own URDF walk (tinyxml2) and FCL on the posed meshes.
 find_package(tinyxml2 REQUIRED)

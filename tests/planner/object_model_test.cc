@@ -4,8 +4,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <utility>
+#include <omp.h>
 
+#include <utility>
+#include <vector>
+
+#include "geometry/surface_point_geometry.h"
 #include "planner/grasp_planner.h"
 #include "tests/geometry/analytic_meshes.h"
 
@@ -60,6 +64,39 @@ TEST(ObjectModelTest, ALargeMeshIsPreparedWithItsTreeInParts) {
     EXPECT_NEAR(object.clearance().DistanceToSurface(on_ring), 0.02, 1e-4) << on_ring.transpose();
   EXPECT_FALSE(object.clearance().FingertipPenetrates(Vector3d(0.07, 0, 0), Vector3d::UnitX(), 0.01, 1e-4));
   EXPECT_TRUE(object.clearance().FingertipPenetrates(Vector3d(0.03, 0, 0), -Vector3d::UnitX(), 0.04, 1e-4));
+}
+
+// The curvature fits of the presampled sites are made as tasks while the tree is built: the
+// same fits, in the same order, as fitting each sample afterwards, on any thread count; and
+// none are kept for a spacing or seed the object did not presample.
+TEST(ObjectModelTest, PresampledCurvatureFitsAreEachSamplesOwn) {
+  geometry::TriangleMesh torus = geometry::testing::MakeTorus(0.05, 0.02, 90, 40);
+  ObjectOptions options;
+  options.presample_spacing = [](const geometry::MeshReport&) { return 0.004; };
+  options.presample_seed = 3;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    const ObjectModel object(torus, options);
+    const std::vector<geometry::SurfaceSample> samples = object.surface_samples(0.004, 3);
+    const std::vector<geometry::SurfaceCurvature> fitted = object.presampled_curvatures(0.004, 3);
+    ASSERT_GT(samples.size(), 500u);
+    ASSERT_EQ(fitted.size(), samples.size());
+    int convex = 0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const Vector3d facing = geometry::FaceNormal(object.mesh(), samples[i].face);
+      const geometry::SurfaceCurvature alone = object.curvature().At(samples[i].p_OS, &facing);
+      ASSERT_EQ(fitted[i].p_OS, alone.p_OS) << i;
+      ASSERT_EQ(fitted[i].nhat, alone.nhat) << i;
+      ASSERT_EQ(fitted[i].kappa1, alone.kappa1) << i;
+      ASSERT_EQ(fitted[i].kappa2, alone.kappa2) << i;
+      ASSERT_EQ(fitted[i].valid, alone.valid) << i;
+      convex += alone.kappa2 > 0;
+    }
+    EXPECT_GT(convex, 100);  // the torus's outer half: the fits are real ones
+    EXPECT_TRUE(object.presampled_curvatures(0.004, 4).empty());
+    EXPECT_TRUE(object.presampled_curvatures(0.005, 3).empty());
+  }
+  omp_set_num_threads(omp_get_num_procs());
 }
 
 TEST(ObjectModelTest, RefusesANonPositiveEdgeLimit) {
