@@ -5,7 +5,8 @@
 #include <random>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
+#include <cstdint>
+#include <vector>
 
 namespace grasp::geometry {
 namespace {
@@ -39,6 +40,60 @@ class AreaSampler {
   std::vector<double> cumulative_;
 };
 
+/// Integer cells of space to the last sample index inserted in each (-1: none), in one
+/// open-addressing array (linear probing, at most half full: it doubles beyond that).
+class CellTable {
+ public:
+  explicit CellTable(std::size_t expected) {
+    std::size_t size = 64;
+    while (size < 2 * expected) size *= 2;
+    slots_.assign(size, Slot{});
+  }
+  int Last(const Eigen::Vector3i& cell) const {
+    const std::uint64_t key = Key(cell);
+    for (std::size_t i = Hash(key) & (slots_.size() - 1);; i = (i + 1) & (slots_.size() - 1)) {
+      if (slots_[i].value < 0) return -1;
+      if (slots_[i].key == key) return slots_[i].value;
+    }
+  }
+  /// Sets the cell's last sample to `value` and returns the one before (-1: none).
+  int Insert(const Eigen::Vector3i& cell, int value) {
+    if (2 * (used_ + 1) > slots_.size()) Grow();
+    const std::uint64_t key = Key(cell);
+    std::size_t i = Hash(key) & (slots_.size() - 1);
+    while (slots_[i].value >= 0 && slots_[i].key != key) i = (i + 1) & (slots_.size() - 1);
+    const int before = slots_[i].value;
+    if (before < 0) ++used_;
+    slots_[i] = {key, value};
+    return before;
+  }
+
+ private:
+  struct Slot {
+    std::uint64_t key{0};
+    int value{-1};
+  };
+  /// 21 bits per coordinate: exact for cells within ±2^20 of the origin's. Farther cells
+  /// that share a key share a chain, which costs distance checks, never a missed conflict.
+  static std::uint64_t Key(const Eigen::Vector3i& c) {
+    auto bits = [](int v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(v) + (1 << 20)) & 0x1fffff; };
+    return bits(c.x()) | bits(c.y()) << 21 | bits(c.z()) << 42;
+  }
+  static std::size_t Hash(std::uint64_t key) { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 17); }
+  void Grow() {
+    std::vector<Slot> old(2 * slots_.size());
+    old.swap(slots_);
+    for (const Slot& s : old) {
+      if (s.value < 0) continue;
+      std::size_t i = Hash(s.key) & (slots_.size() - 1);
+      while (slots_[i].value >= 0) i = (i + 1) & (slots_.size() - 1);
+      slots_[i] = s;
+    }
+  }
+  std::vector<Slot> slots_;
+  std::size_t used_{0};
+};
+
 }  // namespace
 
 std::vector<SurfaceSample> SampleSurfaceUniform(const TriangleMesh& mesh, int n, std::uint64_t seed) {
@@ -62,31 +117,34 @@ std::vector<SurfaceSample> SampleSurfacePoissonDisk(const TriangleMesh& mesh, do
                                 std::to_string(sampler.area()) + " m^2");
   }
   std::mt19937_64 rng(seed);
-  // Accepted samples hashed by cell of edge d: a conflict can only be in the 27 around.
-  std::unordered_map<long long, std::vector<int>> cells;
-  auto key = [](const Eigen::Vector3i& c) {
-    return (static_cast<long long>(c.x()) * 73856093LL) ^ (static_cast<long long>(c.y()) * 19349663LL) ^
-           (static_cast<long long>(c.z()) * 83492791LL);
-  };
-  std::vector<SurfaceSample> accepted;
   const long long n_candidates = static_cast<long long>(std::ceil(candidates));
+  // Accepted samples by cell of edge d (a conflict can only be in the 27 around a
+  // candidate's): an open-addressing table from a cell to the last sample accepted in it,
+  // each sample linking to the one before it in its cell. The candidate's own cell is
+  // searched first, where a conflict is likeliest; the answer (any sample nearer than d?)
+  // does not depend on the order.
+  CellTable cells(static_cast<std::size_t>(std::ceil(candidates / kPoissonCandidatesPerSample)));
+  std::vector<SurfaceSample> accepted;
+  std::vector<int> previous_in_cell;
+  auto conflicts = [&](const Eigen::Vector3i& cell, const Eigen::Vector3d& p) {
+    for (int j = cells.Last(cell); j >= 0; j = previous_in_cell[j])
+      if ((accepted[j].p_OS - p).squaredNorm() < d * d) return true;
+    return false;
+  };
   for (long long i = 0; i < n_candidates; ++i) {
     const SurfaceSample s = sampler.Draw(rng);
     const Eigen::Vector3i c = (s.p_OS / d).array().floor().cast<int>();
-    bool free = true;
+    bool free = !conflicts(c, s.p_OS);
     for (int x = -1; x <= 1 && free; ++x) {
       for (int y = -1; y <= 1 && free; ++y) {
         for (int z = -1; z <= 1 && free; ++z) {
-          const auto it = cells.find(key(c + Eigen::Vector3i(x, y, z)));
-          if (it == cells.end()) continue;
-          for (int j : it->second) {
-            if ((accepted[j].p_OS - s.p_OS).squaredNorm() < d * d) { free = false; break; }
-          }
+          if (x != 0 || y != 0 || z != 0) free = !conflicts(c + Eigen::Vector3i(x, y, z), s.p_OS);
         }
       }
     }
     if (!free) continue;
-    cells[key(c)].push_back(static_cast<int>(accepted.size()));
+    const int index = static_cast<int>(accepted.size());
+    previous_in_cell.push_back(cells.Insert(c, index));
     accepted.push_back(s);
   }
   return accepted;
