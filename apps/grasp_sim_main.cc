@@ -43,6 +43,7 @@ json OutcomeToJson(const grasp::stability::GraspTrialResult& r, const grasp::sta
   }
   j["per_perturbation"] = per;
   j["settle_displacement"] = {{"translation", r.settle_translation}, {"rotation_deg", r.settle_rotation * 180.0 / kPi}};
+  j["placement_sigma"] = o.placement_sigma;
   j["tip_mass"] = r.tip_mass;
   j["timestep"] = r.timestep;
   j["seconds"] = r.seconds;
@@ -93,6 +94,11 @@ int main(int argc, char** argv) {
   app.add_option("--timestep", trial.timestep,
                  "s, the engine's step (default min(0.001, 0.25 / the stiffest servo's frequency))")
       ->check(CLI::PositiveNumber);
+  app.add_option("--placement-sigma", trial.placement_sigma,
+                 "m: place each fingertip off its planned contact by a seeded Gaussian tangent offset of this "
+                 "sigma per axis, drawn per trial (placement error; 0: exact)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--lists", lists, "which lists to simulate: grasps, frictional_grasps or both")
       ->check(CLI::IsMember({"grasps", "frictional_grasps", "both"}))
       ->capture_default_str();

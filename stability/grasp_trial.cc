@@ -73,6 +73,7 @@ struct Perturbation {
   Vector3d offset_rotation{Vector3d::Zero()};  // rad, axis × angle about the centre
   Vector3d impulse{Vector3d::Zero()};     // N s, at the centre
   Vector3d angular_impulse{Vector3d::Zero()};  // N m s
+  std::vector<Vector3d> placement;  // m, each fingertip's placement error (empty: none)
 };
 
 /// One trial in a world of its own (Bullet's only globals are statistics counters).
@@ -96,7 +97,13 @@ TrialOutcome RunTrial(Prepared& p, const TrialOptions& o, const Perturbation& pe
   btVector3 tip_inertia;
   p.tip_shape->calculateLocalInertia(p.tip_mass, tip_inertia);
   std::vector<std::unique_ptr<btRigidBody>> tips;
-  for (const Servo& s : p.servos) {
+  // The servos as placed: the planned ones, each moved by its placement error if any.
+  std::vector<Servo> servos = p.servos;
+  for (std::size_t i = 0; i < perturbation.placement.size(); ++i) {
+    servos[i].start += perturbation.placement[i];
+    servos[i].rest += perturbation.placement[i];
+  }
+  for (const Servo& s : servos) {
     btRigidBody::btRigidBodyConstructionInfo info(p.tip_mass, nullptr, p.tip_shape.get(), tip_inertia);
     info.m_startWorldTransform = btTransform(btQuaternion::getIdentity(), ToBt(s.start));
     info.m_friction = 1.0;  // Bullet's combined friction is the product: μ × 1
@@ -115,7 +122,7 @@ TrialOutcome RunTrial(Prepared& p, const TrialOptions& o, const Perturbation& pe
 
   auto step = [&] {
     for (std::size_t i = 0; i < tips.size(); ++i) {
-      const Servo& s = p.servos[i];
+      const Servo& s = servos[i];
       const Vector3d x = ToEigen(tips[i]->getCenterOfMassPosition());
       const Vector3d v = ToEigen(tips[i]->getLinearVelocity());
       tips[i]->applyCentralForce(ToBt(Vector3d(s.K * (s.rest - x) - s.D * v)));
@@ -184,6 +191,11 @@ void Validate(const TrialObject& object, const std::vector<Contact>& contacts, c
   if (o.random_trials < 0) Fail("options.random_trials must be >= 0");
   if (!(o.impulse_time >= 0 && o.offset_fraction >= 0 && o.offset_angle >= 0))
     Fail("options.impulse_time, offset_fraction and offset_angle must be >= 0");
+  if (!(o.placement_sigma >= 0) || !std::isfinite(o.placement_sigma)) {
+    std::ostringstream msg;
+    msg << "options.placement_sigma = " << o.placement_sigma << ": must be >= 0 m and finite";
+    Fail(msg.str());
+  }
   if (!(object.mass > 0) || !std::isfinite(object.mass)) Fail("object.mass must be > 0 kg and finite");
   const geometry::TriangleMesh& mesh = object.mesh;
   if (mesh.F.rows() == 0 || !mesh.V.allFinite()) Fail("object.mesh: no faces, or a non-finite vertex");
@@ -275,6 +287,22 @@ GraspTrialResult RunGraspTrials(const TrialObject& object, const std::vector<Con
     r.impulse = J * RandomUnit(rng);
     r.angular_impulse = J * p.gyration_radius * RandomUnit(rng);
     perturbations.push_back(r);
+  }
+
+  // Placement error: per trial, per contact, σ (g1 d1 + g2 n × d1), from a stream of its own
+  // (the trial's index and a tag), so the other perturbations are those without it.
+  if (o.placement_sigma > 0) {
+    constexpr std::uint64_t kPlacementStream = 0x706c616365;  // "place"
+    for (std::size_t k = 0; k < perturbations.size(); ++k) {
+      std::seed_seq seq{o.seed, static_cast<std::uint64_t>(k), kPlacementStream};
+      std::mt19937_64 rng(seq);
+      std::normal_distribution<double> normal(0.0, o.placement_sigma);
+      for (const Contact& c : contacts) {
+        const Vector3d d1 = (c.d1_C - c.d1_C.dot(c.nhat_C) * c.nhat_C).normalized();
+        const double g1 = normal(rng), g2 = normal(rng);
+        perturbations[k].placement.push_back(g1 * d1 + g2 * c.nhat_C.cross(d1));
+      }
+    }
   }
 
   GraspTrialResult result;

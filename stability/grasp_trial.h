@@ -63,6 +63,13 @@ struct TrialOptions {
   double impulse_time{0.01};       ///< s
   double offset_fraction{0.02};    ///< of ρ
   double offset_angle{0.0174533};  ///< rad (1°)
+  /// m, placement error (0: none): in each trial every fingertip is placed off its planned
+  /// contact by a seeded Gaussian offset in the contact's tangent plane, σ along each of its
+  /// two axes (d1_C, nhat_C × d1_C), its servo unchanged otherwise (the same preload force,
+  /// the same stiffness): the hand aims at the plan and misses by that much. Each trial draws
+  /// its own offsets, so the fraction held estimates the grasp's robustness to them (the
+  /// error the robust metrics model; Dex-Net's σ is 5 mm).
+  double placement_sigma{0};
 };
 
 /// One trial's outcome.

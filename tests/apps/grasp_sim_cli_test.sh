@@ -33,6 +33,12 @@ jq -e '(.grasps | map(select(.simulation != null)) | length) == 0 and .frictiona
        and .frictional_grasps[0].simulation.tip_mass == 0.004 and .frictional_grasps[0].simulation.timestep == 0.0005' \
   "$tmp/f.json" >/dev/null && ok || fail "--lists frictional_grasps: $(jq -c '[.grasps[0].simulation, .frictional_grasps[0].simulation]' "$tmp/f.json")"
 
+# --placement-sigma: reported as used; 0 by default.
+jq -e '.grasps[0].simulation.placement_sigma == 0' "$tmp/one.json" >/dev/null && ok || fail "placement_sigma default"
+[ "$(run "$tmp/plan.json" --top 1 --random-trials 0 --hold-time 0.5 --placement-sigma 0.003 -o "$tmp/p.json")" = 0 ] &&
+  jq -e '.grasps[0].simulation.placement_sigma == 0.003' "$tmp/p.json" >/dev/null && ok ||
+  fail "--placement-sigma: $(cat "$tmp/err")"
+
 bad() {  # bad NAME PATTERN ARGS...: exit 2, one line on stderr matching PATTERN, no output file
   local name=$1 pattern=$2
   shift 2
@@ -58,5 +64,6 @@ bad "negative mass" "mass" "$tmp/plan.json" --mass -1
 bad "zero hold time" "hold-time" "$tmp/plan.json" --hold-time 0
 bad "unknown list" "lists" "$tmp/plan.json" --lists some
 bad "unresolved servo" "timestep" "$tmp/plan.json" --timestep 0.05
+bad "negative placement error" "placement-sigma" "$tmp/plan.json" --placement-sigma -0.001
 [ "$(run --help)" = 0 ] && ok || fail "help"
 finish

@@ -157,6 +157,59 @@ TEST(GraspTrialTest, TrialsAreTheSameForTheSameSeedAndDifferForAnother) {
   }
 }
 
+// Placement error (TrialOptions::placement_sigma): four fingertips with friction at the
+// centres of four side faces of a 60 mm cube hold under gravity in all six directions when
+// placed as planned, and when each misses by σ = 0.5 mm (the four contacts resist torques
+// about every axis, so a small offset only shifts the equilibrium); with σ = 30 mm, the
+// cube's half-width, a tip lands beyond its face's edge in nearly every trial (each stays on
+// with a chance of about 0.47, all four with 0.05) and the grasp no longer holds in most.
+// The same seed gives the same trials; σ = 0 is the trial without the option.
+TEST(GraspTrialTest, PlacementErrorMovesTheTipsAlongTheSurface) {
+  const double h = 0.03, mass = 0.05;
+  TrialObject cube;
+  cube.mass = mass;
+  cube.mesh = geometry::testing::MakeBox(Vector3d::Constant(h));
+  std::vector<Contact> contacts;
+  for (int k = 0; k < 4; ++k) {
+    const Vector3d n = (k % 2 == 0 ? 1.0 : -1.0) * Vector3d::Unit(k / 2);  // ±x, ±y faces
+    Contact c;
+    c.p_OC = h * n;
+    c.nhat_C = n;
+    c.d1_C = Vector3d::UnitZ();
+    c.kappa1 = c.kappa2 = 0;
+    c.kappa_f = 1.0 / 0.010;
+    c.k_C = Vector3d(1000, 1000, 1000);
+    c.f_C = -5.0 * n;  // pressing in
+    contacts.push_back(c);
+  }
+  TrialOptions options;
+  options.mu = 0.5;
+  options.random_trials = 0;
+  const GraspTrialResult exact = RunGraspTrials(cube, contacts, options);
+  ASSERT_EQ(exact.trials.size(), 6u);
+  EXPECT_EQ(exact.successes, 6);
+  EXPECT_LT(exact.settle_translation, 0.5e-3);
+
+  options.placement_sigma = 0.0005;
+  const GraspTrialResult small = RunGraspTrials(cube, contacts, options);
+  EXPECT_EQ(small.successes, 6);
+  // The offsets were applied: the settled pose is not the exact one's.
+  EXPECT_NE(small.settle_translation, exact.settle_translation);
+  EXPECT_LT(small.settle_translation, 3e-3);
+  const GraspTrialResult again = RunGraspTrials(cube, contacts, options);
+  for (std::size_t k = 0; k < small.trials.size(); ++k)
+    EXPECT_EQ(small.trials[k].max_translation, again.trials[k].max_translation) << k;
+
+  options.placement_sigma = h;
+  const GraspTrialResult large = RunGraspTrials(cube, contacts, options);
+  EXPECT_LE(large.successes, 2);
+
+  options.placement_sigma = 0;
+  const GraspTrialResult none = RunGraspTrials(cube, contacts, options);
+  for (std::size_t k = 0; k < none.trials.size(); ++k)
+    EXPECT_EQ(none.trials[k].max_translation, exact.trials[k].max_translation) << k;
+}
+
 TEST(GraspTrialTest, BadInputNamesTheField) {
   const Vector3d a(0.05, 0.04, 0.03);
   const TrialObject shell = EllipsoidalShell(a + Vector3d::Constant(0.01), a, 0.05);
@@ -170,6 +223,9 @@ TEST(GraspTrialTest, BadInputNamesTheField) {
   o = {};
   o.mu = -1;
   throws(shell, contacts, o, "options.mu");
+  o = {};
+  o.placement_sigma = -0.001;
+  throws(shell, contacts, o, "options.placement_sigma = -0.001");
   o = {};
   o.timestep = 0.01;  // the servo: 447 rad/s with the default 5 g tip (a tenth of 0.05 kg): unstable at this step
   throws(shell, contacts, o, "lower the timestep");
