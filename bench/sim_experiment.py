@@ -2,7 +2,7 @@
 """Does the ranking predict holding? grasp-plan, then grasp-sim, over meshes; tables in Markdown.
 
 Usage: bench/sim_experiment.py [--fingers 3 4] [--mu 0.5] [--top 20] [--robust-samples 25]
-           [--jobs 2] [--out DIR] [--reuse] [--sim-args "..."] MESH...
+           [--jobs 2] [--out DIR] [--reuse] [--sim-args "..."] [--settings S ...] MESH...
 
 For each mesh and finger count, one plan: `grasp-plan MESH --fingers F --friction MU --top N
 --robust-samples S` (its frictionless list is ranked by lambda_min(H^s), its frictional list by
@@ -20,7 +20,10 @@ A grasp "holds" when all its trials succeed (grasp-sim's bounds). For each setti
     random score's AUC (mean and 5-95 % range over 200 seeded permutations);
   - the H^s-stable grasps against the others;
   - the time per trial.
---reuse reads the plans and simulations already in --out (to re-tabulate without re-running).
+--reuse reads the plans and simulations already in --out (to re-tabulate without re-running);
+with plans of a longer --top copied there, their first --top grasps are simulated. --settings
+runs some of the three only (e.g. frictional/mu); --sim-args passes grasp-sim options to all,
+e.g. "--placement-sigma 0.005" for placement error in every trial.
 """
 import argparse
 import json
@@ -77,6 +80,9 @@ def run(args):
     return p.returncode, p.stderr.strip()
 
 
+SETTINGS = ["frictionless/none", "frictionless/mu", "frictional/mu"]
+
+
 def run_case(mesh, fingers, a):
     """Plans one mesh and simulates its three settings; returns (name, {setting: doc}, error)."""
     name = "%s-%df" % (os.path.splitext(os.path.basename(mesh))[0], fingers)
@@ -84,6 +90,7 @@ def run_case(mesh, fingers, a):
     sims = {"frictionless/none": (["--lists", "grasps"], "grasps"),
             "frictionless/mu": (["--lists", "grasps", "--with-friction"], "grasps"),
             "frictional/mu": (["--lists", "frictional_grasps"], "frictional_grasps")}
+    sims = {k: v for k, v in sims.items() if k in a.settings}
     docs = {}
     if not (a.reuse and os.path.exists(plan_path)):
         code, err = run([PLAN, mesh, "--fingers", str(fingers), "--friction", str(a.mu), "--top", str(a.top),
@@ -93,7 +100,8 @@ def run_case(mesh, fingers, a):
     for setting, (extra, list_name) in sims.items():
         sim_path = os.path.join(a.out, "%s.%s.sim.json" % (name, setting.replace("/", "-")))
         if not (a.reuse and os.path.exists(sim_path)):
-            code, err = run([SIM, plan_path, "--threads", "1", "-o", sim_path] + extra + a.sim_args.split())
+            code, err = run([SIM, plan_path, "--threads", "1", "--top", str(a.top), "-o", sim_path] + extra +
+                            a.sim_args.split())
             if code != 0:
                 return name, None, "grasp-sim exit %d: %s" % (code, err)
         with open(sim_path) as f:
@@ -276,6 +284,8 @@ def main():
     ap.add_argument("--out", default="/tmp/sim_experiment")
     ap.add_argument("--sim-args", default="", help="extra grasp-sim arguments, one string")
     ap.add_argument("--reuse", action="store_true", help="read the plans and simulations already in --out")
+    ap.add_argument("--settings", nargs="+", default=SETTINGS, choices=SETTINGS,
+                    help="which of the three settings to simulate (default all)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     cases = [(m, f) for m in a.meshes for f in a.fingers]
