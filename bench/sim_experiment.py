@@ -2,7 +2,7 @@
 """Does the ranking predict holding? grasp-plan, then grasp-sim, over meshes; tables in Markdown.
 
 Usage: bench/sim_experiment.py [--fingers 3 4] [--mu 0.5] [--top 20] [--robust-samples 25]
-           [--jobs 2] [--out DIR] [--reuse] [--sim-args "..."] [--settings S ...] MESH...
+           [--jobs 2] [--out DIR] [--reuse] [--sim-args "..."] [--settings S,...] MESH...
 
 For each mesh and finger count, one plan: `grasp-plan MESH --fingers F --friction MU --top N
 --robust-samples S` (its frictionless list is ranked by lambda_min(H^s), its frictional list by
@@ -284,9 +284,13 @@ def main():
     ap.add_argument("--out", default="/tmp/sim_experiment")
     ap.add_argument("--sim-args", default="", help="extra grasp-sim arguments, one string")
     ap.add_argument("--reuse", action="store_true", help="read the plans and simulations already in --out")
-    ap.add_argument("--settings", nargs="+", default=SETTINGS, choices=SETTINGS,
-                    help="which of the three settings to simulate (default all)")
+    ap.add_argument("--settings", default=",".join(SETTINGS),
+                    help="which of the three settings to simulate, comma-separated (default all)")
     a = ap.parse_args()
+    a.settings = a.settings.split(",")
+    for setting in a.settings:
+        if setting not in SETTINGS:
+            ap.error("--settings: %r is not one of %s" % (setting, ", ".join(SETTINGS)))
     os.makedirs(a.out, exist_ok=True)
     cases = [(m, f) for m in a.meshes for f in a.fingers]
     with ThreadPoolExecutor(a.jobs) as pool:
