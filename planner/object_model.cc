@@ -36,17 +36,17 @@ std::vector<geometry::SurfaceCurvature> CurvatureAtSamples(const geometry::Trian
                                                            const geometry::CurvatureEstimator& estimator,
                                                            const std::vector<geometry::SurfaceSample>& samples) {
   std::vector<geometry::SurfaceCurvature> out(samples.size());
-  const long n = static_cast<long>(samples.size());
-  auto describe = [&](long i) {
+  const std::size_t n = samples.size();  // unsigned: clang's taskloop compares its count as unsigned
+  auto describe = [&](std::size_t i) {
     const Eigen::Vector3d facing = geometry::FaceNormal(mesh, samples[i].face);
     out[i] = estimator.At(samples[i].p_OS, &facing);
   };
   if (omp_in_parallel()) {
 #pragma omp taskloop grainsize(32) shared(describe)
-    for (long i = 0; i < n; ++i) describe(i);
+    for (std::size_t i = 0; i < n; ++i) describe(i);
   } else {
 #pragma omp parallel for schedule(dynamic, 16)
-    for (long i = 0; i < n; ++i) describe(i);
+    for (std::size_t i = 0; i < n; ++i) describe(i);
   }
   return out;
 }

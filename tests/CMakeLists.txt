@@ -39,12 +39,19 @@ add_library(grasp_geometry_test_support geometry/analytic_meshes.cc)
 target_include_directories(grasp_geometry_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grasp_geometry_test_support PUBLIC grasp::geometry)
 
+# grasp_add_geometry_test(NAME SOURCES... [COST N]): COST puts a slow test's cases early in a
+# parallel ctest run instead of last.
 function(grasp_add_geometry_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(ARG "" "COST" "" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE grasp_geometry_test_support assimp::assimp GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
                                              GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(ARG_COST)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES COST ${ARG_COST})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 grasp_add_geometry_test(mesh_validation_test geometry/mesh_validation_test.cc)
@@ -58,7 +65,7 @@ grasp_add_geometry_test(curvature_test geometry/curvature_test.cc)
 grasp_add_geometry_test(scene_export_test geometry/scene_export_test.cc)
 grasp_add_geometry_test(surface_query_test geometry/surface_query_test.cc)
 grasp_add_geometry_test(surface_sampling_test geometry/surface_sampling_test.cc)
-grasp_add_geometry_test(clearance_test geometry/clearance_test.cc)
+grasp_add_geometry_test(clearance_test geometry/clearance_test.cc COST 30)  # its 120k-triangle brute force: 40 s under ASan
 
 function(grasp_add_planner_test name)
   add_executable(${name} ${ARGN})
