@@ -6,9 +6,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "geometry/surface_point_geometry.h"
-
-
 namespace grasp::planner {
 
 const char* ToString(SiteRejection reason) {

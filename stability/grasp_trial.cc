@@ -8,6 +8,8 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "geometry/mesh_validation.h"
 #include "stability/bullet_world.h"
@@ -293,14 +295,18 @@ GraspTrialResult RunGraspTrials(const TrialObject& object, const std::vector<Con
   // (the trial's index and a tag), so the other perturbations are those without it.
   if (o.placement_sigma > 0) {
     constexpr std::uint64_t kPlacementStream = 0x706c616365;  // "place"
+    std::vector<std::pair<Vector3d, Vector3d>> tangents;  // each contact's (d1, n × d1), once
+    for (const Contact& c : contacts) {
+      const Vector3d d1 = (c.d1_C - c.d1_C.dot(c.nhat_C) * c.nhat_C).normalized();
+      tangents.emplace_back(d1, c.nhat_C.cross(d1));
+    }
     for (std::size_t k = 0; k < perturbations.size(); ++k) {
       std::seed_seq seq{o.seed, static_cast<std::uint64_t>(k), kPlacementStream};
       std::mt19937_64 rng(seq);
       std::normal_distribution<double> normal(0.0, o.placement_sigma);
-      for (const Contact& c : contacts) {
-        const Vector3d d1 = (c.d1_C - c.d1_C.dot(c.nhat_C) * c.nhat_C).normalized();
+      for (const auto& [t1, t2] : tangents) {
         const double g1 = normal(rng), g2 = normal(rng);
-        perturbations[k].placement.push_back(g1 * d1 + g2 * c.nhat_C.cross(d1));
+        perturbations[k].placement.push_back(g1 * t1 + g2 * t2);
       }
     }
   }
