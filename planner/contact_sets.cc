@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <utility>
 
 #include "geometry/point_grid.h"
 #include "geometry/surface_query.h"
@@ -30,12 +31,79 @@ void SeededShuffle(std::vector<T>* items, std::uint64_t seed) {
   for (std::size_t i = items->size(); i > 1; --i) std::swap((*items)[i - 1], (*items)[rng() % i]);
 }
 
-void SortUniqueShuffle(std::vector<ContactSet>* sets, long max_sets, std::uint64_t seed) {
-  std::sort(sets->begin(), sets->end());
-  sets->erase(std::unique(sets->begin(), sets->end()), sets->end());
-  SeededShuffle(sets, seed);
-  if (static_cast<long>(sets->size()) > max_sets) sets->resize(max_sets);
+/// The sets' site indices packed into one integer each, whose order is the sets' order
+/// (lexicographic on `site`): `size` fields of `bits` bits, the first the most significant,
+/// each holding site + 1. Empty unless every set has one size and family, its unused entries
+/// are -1 and the fields fit in 64 bits.
+std::vector<std::uint64_t> PackedSites(const std::vector<ContactSet>& sets, int* bits) {
+  std::vector<std::uint64_t> keys;
+  if (sets.empty()) return keys;
+  const ContactSet& first = sets.front();
+  int largest = 0;
+  for (const ContactSet& set : sets) {
+    if (set.size != first.size || set.family != first.family || set.size < 1 || set.size > 5) return keys;
+    for (int i = 0; i < 5; ++i) {
+      if (i >= set.size ? set.site[i] != -1 : set.site[i] < 0) return keys;
+      largest = std::max(largest, set.site[i]);
+    }
+  }
+  *bits = 1;
+  while ((std::uint64_t{1} << *bits) <= static_cast<std::uint64_t>(largest) + 1) ++*bits;
+  if (*bits * first.size > 64) return keys;
+  keys.resize(sets.size());
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    std::uint64_t key = 0;
+    for (int i = 0; i < first.size; ++i) key = (key << *bits) | static_cast<std::uint64_t>(sets[k].site[i] + 1);
+    keys[k] = key;
+  }
+  return keys;
 }
+
+/// Least-significant-digit radix sort of `keys` whose set bits lie below `key_bits`.
+void RadixSort(std::vector<std::uint64_t>* keys, int key_bits) {
+  constexpr int kDigit = 11;
+  std::vector<std::uint64_t> other(keys->size());
+  std::vector<std::size_t> start(std::size_t{1} << kDigit);
+  for (int shift = 0; shift < key_bits; shift += kDigit) {
+    std::fill(start.begin(), start.end(), 0);
+    for (const std::uint64_t k : *keys) ++start[(k >> shift) & ((1u << kDigit) - 1)];
+    std::size_t sum = 0;
+    for (std::size_t& c : start) sum += std::exchange(c, sum);
+    for (const std::uint64_t k : *keys) other[start[(k >> shift) & ((1u << kDigit) - 1)]++] = k;
+    keys->swap(other);
+  }
+}
+
+}  // namespace
+
+// Sets of one size and family (every caller's list) are sorted as packed integers by a radix
+// sort: a comparison sort of a 16k mesh's 61 000 sets took 3.2 ms of the generate stage's
+// serial 10. Both paths give the same sets in the same order (the packed order is the sets').
+void SortUniqueShuffle(std::vector<ContactSet>* sets, long max_sets, std::uint64_t seed) {
+  int bits = 0;
+  std::vector<std::uint64_t> keys = PackedSites(*sets, &bits);
+  if (keys.empty()) {
+    std::sort(sets->begin(), sets->end());
+    sets->erase(std::unique(sets->begin(), sets->end()), sets->end());
+    SeededShuffle(sets, seed);
+    if (static_cast<long>(sets->size()) > max_sets) sets->resize(max_sets);
+    return;
+  }
+  const ContactSet like = sets->front();
+  RadixSort(&keys, bits * like.size);
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  SeededShuffle(&keys, seed);
+  if (static_cast<long>(keys.size()) > max_sets) keys.resize(max_sets);
+  sets->resize(keys.size());
+  const std::uint64_t field = (std::uint64_t{1} << bits) - 1;
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    ContactSet& set = (*sets)[k];
+    set = like;
+    for (int i = like.size - 1; i >= 0; --i, keys[k] >>= bits) set.site[i] = static_cast<int>(keys[k] & field) - 1;
+  }
+}
+
+namespace {
 
 /// The lists joined in order into one allocation, stopping before the first list that
 /// starts at or past `limit` sets (so the last one joined may overshoot it).

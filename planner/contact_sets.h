@@ -58,6 +58,11 @@ struct ProposalOptions {
 std::vector<ContactSet> ProposeConcurrentSets(const std::vector<ContactSite>& sites, const NormalLineGrid& grid,
                                               const HandModel& hand, const ProposalOptions& options);
 
+/// `sets` sorted (by site indices), unique, shuffled by a seeded Fisher–Yates on
+/// std::mt19937_64's raw output (swap item i - 1 with item rng() % i, for i from the size down
+/// to 2) and cut to the first `max_sets`: the fixed order every proposal list comes in.
+void SortUniqueShuffle(std::vector<ContactSet>* sets, long max_sets, std::uint64_t seed);
+
 /// Sums of two balanced sets (pairs with pairs, or pairs with triples) with `fingers`
 /// distinct sites in all, within the hand's span and spacing; unique, in a seeded order.
 std::vector<ContactSet> CombineSets(const std::vector<ContactSite>& sites, const std::vector<ContactSet>& first,

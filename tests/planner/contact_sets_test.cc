@@ -122,6 +122,61 @@ TEST(ContactSetsTest, InterleaveKeepsTheFirstOccurrenceOfEverySetAsAPlainSearchD
   }
 }
 
+/// SortUniqueShuffle() by its definition: a comparison sort, std::unique, Fisher–Yates on
+/// std::mt19937_64's raw output, the first `max_sets`.
+std::vector<ContactSet> SortUniqueShuffleByDefinition(std::vector<ContactSet> sets, long max_sets,
+                                                      std::uint64_t seed) {
+  std::sort(sets.begin(), sets.end());
+  sets.erase(std::unique(sets.begin(), sets.end()), sets.end());
+  std::mt19937_64 rng(seed);
+  for (std::size_t i = sets.size(); i > 1; --i) std::swap(sets[i - 1], sets[rng() % i]);
+  if (static_cast<long>(sets.size()) > max_sets) sets.resize(max_sets);
+  return sets;
+}
+
+TEST(ContactSetsTest, SortUniqueShuffleMatchesItsDefinitionForEverySetSize) {
+  // Random increasing index tuples with many repeats, of each size 2 to 5: the packed radix
+  // path (site indices up to 3 000: 12 bits a field, 60 for five), the comparison path when
+  // the fields do not fit (five indices up to 9 000: 14 bits a field) or the sizes are mixed.
+  std::mt19937_64 rng(11);
+  auto random_sets = [&](int size, int sites, int count, CandidateFamily family) {
+    std::vector<ContactSet> sets;
+    for (int k = 0; k < count; ++k) {
+      ContactSet s;
+      for (int i = 0; i < size; ++i) s.site[i] = static_cast<int>(rng() % sites);
+      std::sort(s.site.begin(), s.site.begin() + size);
+      s.size = size;
+      s.family = family;
+      sets.push_back(s);
+      if (k % 3 == 0) sets.push_back(s);  // a repeat
+    }
+    return sets;
+  };
+  std::vector<std::vector<ContactSet>> cases;
+  for (int size = 2; size <= 5; ++size) cases.push_back(random_sets(size, 3000, 4000, CandidateFamily::kConcurrent));
+  cases.push_back(random_sets(5, 9000, 4000, CandidateFamily::kPairOfPairs));
+  std::vector<ContactSet> mixed = random_sets(3, 200, 1500, CandidateFamily::kTwoAgainstOne);
+  for (const ContactSet& s : random_sets(2, 200, 500, CandidateFamily::kAntipodal)) mixed.push_back(s);
+  cases.push_back(mixed);
+  cases.push_back(random_sets(3, 40, 3000, CandidateFamily::kConcurrent));  // 40 choose 3 at most: many repeats
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    for (const long max_sets : {100000L, 1000L}) {
+      const std::vector<ContactSet> expected = SortUniqueShuffleByDefinition(cases[c], max_sets, 5 + c);
+      std::vector<ContactSet> got = cases[c];
+      SortUniqueShuffle(&got, max_sets, 5 + c);
+      ASSERT_EQ(got.size(), expected.size()) << "case " << c;
+      for (std::size_t k = 0; k < got.size(); ++k) {
+        ASSERT_EQ(got[k].site, expected[k].site) << "case " << c << " at " << k;
+        ASSERT_EQ(got[k].size, expected[k].size) << "case " << c << " at " << k;
+        ASSERT_EQ(got[k].family, expected[k].family) << "case " << c << " at " << k;
+      }
+    }
+  }
+  std::vector<ContactSet> none;
+  SortUniqueShuffle(&none, 10, 1);
+  EXPECT_TRUE(none.empty());
+}
+
 /// Sites on the two faces x = ±30 mm of a slab, with their outward normals: a1, b1 and a2,
 /// b2 antipodal pairs 40 mm apart, and m between b1 and b2.
 std::vector<ContactSite> SlabSites() {
