@@ -153,6 +153,24 @@ void BM_ClearanceCheckerBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_ClearanceCheckerBuild)->Unit(benchmark::kMillisecond);
 
+// Validation of a copy of the (already oriented) mesh: edge topology, winding, components,
+// mass; serial work before the object's threads start. The copy alone is BM_MeshCopy.
+void BM_OrientAndValidate(benchmark::State& state) {
+  for (auto _ : state) {
+    TriangleMesh copy = Mesh();
+    benchmark::DoNotOptimize(grasp::geometry::OrientAndValidate(&copy));
+  }
+}
+BENCHMARK(BM_OrientAndValidate)->Unit(benchmark::kMillisecond);
+
+void BM_MeshCopy(benchmark::State& state) {
+  for (auto _ : state) {
+    TriangleMesh copy = Mesh();
+    benchmark::DoNotOptimize(copy.F.data());
+  }
+}
+BENCHMARK(BM_MeshCopy)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

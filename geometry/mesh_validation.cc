@@ -10,12 +10,14 @@
 #include <queue>
 #include <string>
 
+#include "geometry/radix_sort.h"
+
 namespace grasp::geometry {
 namespace {
 
 /// One face's use of an undirected edge.
 struct EdgeUse {
-  std::uint64_t key;  // (min vertex) << 32 | max vertex
+  std::uint64_t key;  // (min vertex) << b | max vertex, b the bits of the largest index
   int face;
   bool forward;       // the face runs min → max
 };
@@ -23,15 +25,19 @@ struct EdgeUse {
 std::vector<EdgeUse> SortedEdgeUses(const TriangleMesh& mesh) {
   std::vector<EdgeUse> uses;
   uses.reserve(3 * mesh.num_faces());
+  std::uint32_t largest = 0;  // of the indices as used (whatever they are, the key stays exact)
+  for (Eigen::Index i = 0; i < mesh.F.size(); ++i) largest = std::max(largest, static_cast<std::uint32_t>(mesh.F.data()[i]));
+  const int bits = BitsFor(largest);
   for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) {
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
-      const std::uint64_t key = (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
+      const std::uint64_t key = (std::uint64_t{std::min(a, b)} << bits) | std::max(a, b);
       uses.push_back({key, static_cast<int>(f), a < b});
     }
   }
-  std::sort(uses.begin(), uses.end(),
-            [](const EdgeUse& x, const EdgeUse& y) { return x.key < y.key || (x.key == y.key && x.face < y.face); });
+  // By key, then face: the uses are made in face order and the sort is stable (a comparison
+  // sort of a 16k mesh's 48 000 uses was most of the validation's serial time).
+  RadixSortBy(&uses, 2 * bits, [](const EdgeUse& use) { return use.key; });
   return uses;
 }
 

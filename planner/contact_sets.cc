@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <random>
-#include <utility>
 
 #include "geometry/point_grid.h"
+#include "geometry/radix_sort.h"
 #include "geometry/surface_query.h"
 
 namespace grasp::planner {
@@ -47,8 +46,7 @@ std::vector<std::uint64_t> PackedSites(const std::vector<ContactSet>& sets, int*
       largest = std::max(largest, set.site[i]);
     }
   }
-  *bits = 1;
-  while ((std::uint64_t{1} << *bits) <= static_cast<std::uint64_t>(largest) + 1) ++*bits;
+  *bits = geometry::BitsFor(static_cast<std::uint64_t>(largest) + 1);
   if (*bits * first.size > 64) return keys;
   keys.resize(sets.size());
   for (std::size_t k = 0; k < sets.size(); ++k) {
@@ -57,21 +55,6 @@ std::vector<std::uint64_t> PackedSites(const std::vector<ContactSet>& sets, int*
     keys[k] = key;
   }
   return keys;
-}
-
-/// Least-significant-digit radix sort of `keys` whose set bits lie below `key_bits`.
-void RadixSort(std::vector<std::uint64_t>* keys, int key_bits) {
-  constexpr int kDigit = 11;
-  std::vector<std::uint64_t> other(keys->size());
-  std::vector<std::size_t> start(std::size_t{1} << kDigit);
-  for (int shift = 0; shift < key_bits; shift += kDigit) {
-    std::fill(start.begin(), start.end(), 0);
-    for (const std::uint64_t k : *keys) ++start[(k >> shift) & ((1u << kDigit) - 1)];
-    std::size_t sum = 0;
-    for (std::size_t& c : start) sum += std::exchange(c, sum);
-    for (const std::uint64_t k : *keys) other[start[(k >> shift) & ((1u << kDigit) - 1)]++] = k;
-    keys->swap(other);
-  }
 }
 
 }  // namespace
@@ -90,7 +73,7 @@ void SortUniqueShuffle(std::vector<ContactSet>* sets, long max_sets, std::uint64
     return;
   }
   const ContactSet like = sets->front();
-  RadixSort(&keys, bits * like.size);
+  geometry::RadixSortBy(&keys, bits * like.size, [](std::uint64_t key) { return key; });
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   SeededShuffle(&keys, seed);
   if (static_cast<long>(keys.size()) > max_sets) keys.resize(max_sets);
@@ -174,7 +157,14 @@ NormalLineGrid::NormalLineGrid(const std::vector<ContactSite>& sites, double vox
   box.max().array() += voxel;
   const Eigen::Vector3d extent = box.max() - box.min();
   const Eigen::Vector3i dims = (extent / voxel).array().ceil().cast<int>().max(1);
-  std::map<long long, std::vector<int>> cells;
+  // Every (voxel, site) visit, in site order, then sorted by voxel, stably (a std::map of
+  // vectors was about 0.7 ms of serial time for 1 000 sites): each voxel's sites in
+  // increasing order, once each.
+  struct Visit {
+    std::uint64_t key;
+    int site;
+  };
+  std::vector<Visit> visits;
   for (int i = 0; i < static_cast<int>(sites.size()); ++i) {
     const ContactSite& s = sites[i];
     if (!s.usable()) continue;
@@ -188,29 +178,38 @@ NormalLineGrid::NormalLineGrid(const std::vector<ContactSite>& sites, double vox
       t0 = std::max(t0, a);
       t1 = std::min(t1, b);
     }
-    long long last = -1;
+    std::uint64_t last = ~std::uint64_t{0};
     for (double t = t0; t <= t1; t += 0.5 * voxel) {
       const Eigen::Vector3d q = s.p_OC + t * s.nhat_C - box.min();
       const Eigen::Vector3i ijk = (q / voxel).array().floor().cast<int>().max(0).min(dims.array() - 1);
-      const long long key = (static_cast<long long>(ijk[0]) * dims[1] + ijk[1]) * dims[2] + ijk[2];
+      const std::uint64_t key =
+          (static_cast<std::uint64_t>(ijk[0]) * static_cast<std::uint64_t>(dims[1]) + static_cast<std::uint64_t>(ijk[1])) *
+              static_cast<std::uint64_t>(dims[2]) +
+          static_cast<std::uint64_t>(ijk[2]);
       if (key == last) continue;
       last = key;
-      std::vector<int>& list = cells[key];
-      if (list.empty() || list.back() != i) list.push_back(i);
+      visits.push_back({key, i});
     }
   }
-  cells_.assign(cells.begin(), cells.end());
+  const std::uint64_t voxels =
+      static_cast<std::uint64_t>(dims[0]) * static_cast<std::uint64_t>(dims[1]) * static_cast<std::uint64_t>(dims[2]);
+  geometry::RadixSortBy(&visits, geometry::BitsFor(voxels - 1), [](const Visit& v) { return v.key; });
+  for (std::size_t k = 0; k < visits.size(); ++k) {
+    if (k == 0 || visits[k].key != visits[k - 1].key) {
+      starts_.push_back(lines_.size());
+    } else if (visits[k].site == visits[k - 1].site) {
+      continue;  // the line came back into this voxel
+    }
+    lines_.push_back(visits[k].site);
+  }
+  starts_.push_back(lines_.size());
 }
 
 std::vector<std::vector<int>> NormalLineGrid::Cells(int min_lines) const {
   std::vector<std::vector<int>> out;
-  for (const auto& cell : cells_) {
-    if (static_cast<int>(cell.second.size()) < min_lines) continue;
-    // A line can revisit a voxel after leaving it only in a corner case; keep lists unique.
-    std::vector<int> lines = cell.second;
-    std::sort(lines.begin(), lines.end());
-    lines.erase(std::unique(lines.begin(), lines.end()), lines.end());
-    if (static_cast<int>(lines.size()) >= min_lines) out.push_back(std::move(lines));
+  for (std::size_t c = 0; c + 1 < starts_.size(); ++c) {
+    if (starts_[c + 1] - starts_[c] >= static_cast<std::size_t>(std::max(min_lines, 0)))
+      out.emplace_back(lines_.begin() + static_cast<long>(starts_[c]), lines_.begin() + static_cast<long>(starts_[c + 1]));
   }
   return out;
 }

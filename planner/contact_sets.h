@@ -40,7 +40,10 @@ class NormalLineGrid {
   std::vector<std::vector<int>> Cells(int min_lines) const;
 
  private:
-  std::vector<std::pair<long long, std::vector<int>>> cells_;  // sorted by key
+  // The voxels crossed by any line, by voxel key: voxel c's sites (increasing, each once)
+  // are lines_[starts_[c], starts_[c + 1]).
+  std::vector<int> lines_;
+  std::vector<std::size_t> starts_;
 };
 
 struct ProposalOptions {

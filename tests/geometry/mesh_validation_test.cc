@@ -3,8 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <utility>
+#include <vector>
 
+#include "geometry/radix_sort.h"
 #include "tests/geometry/analytic_meshes.h"
 
 namespace grasp::geometry {
@@ -22,6 +27,31 @@ bool AllFacesOutward(const TriangleMesh& m, const Vector3d& inside) {
     if ((b - a).cross(c - a).dot((a + b + c) / 3 - inside) <= 0) return false;
   }
   return true;
+}
+
+TEST(RadixSortTest, SortsStablyByKeysOfEveryWidthAsAStableComparisonSortDoes) {
+  // (key, position) pairs with few distinct keys (so equal keys are common and stability
+  // shows) and keys of 1 to 64 bits (one pass, a partial last pass, six passes).
+  std::mt19937_64 rng(3);
+  for (const int bits : {1, 11, 12, 26, 33, 64}) {
+    std::vector<std::pair<std::uint64_t, int>> items;
+    std::vector<std::uint64_t> distinct(300);
+    for (std::uint64_t& k : distinct) k = bits == 64 ? rng() : rng() & ((std::uint64_t{1} << bits) - 1);
+    for (int i = 0; i < 5000; ++i) items.emplace_back(distinct[rng() % distinct.size()], i);
+    std::vector<std::pair<std::uint64_t, int>> expected = items;
+    std::stable_sort(expected.begin(), expected.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    RadixSortBy(&items, bits, [](const std::pair<std::uint64_t, int>& item) { return item.first; });
+    EXPECT_EQ(items, expected) << bits << " bits";
+  }
+  std::vector<std::uint64_t> none;
+  RadixSortBy(&none, 20, [](std::uint64_t k) { return k; });
+  EXPECT_TRUE(none.empty());
+  EXPECT_EQ(BitsFor(0), 1);
+  EXPECT_EQ(BitsFor(1), 1);
+  EXPECT_EQ(BitsFor(2), 2);
+  EXPECT_EQ(BitsFor(4095), 12);
+  EXPECT_EQ(BitsFor(4096), 13);
+  EXPECT_EQ(BitsFor(~std::uint64_t{0}), 64);
 }
 
 TEST(MeshValidationTest, BoxMassPropertiesAreExactUnderARigidMotion) {
