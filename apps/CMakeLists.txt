@@ -38,6 +38,9 @@ add_library(grasp_assimp_assert OBJECT assimp_assert.cc)
 # The heap policy of a planning process (process_heap.h), for executables only.
 add_library(grasp_process_heap OBJECT process_heap.cc)
 target_include_directories(grasp_process_heap PUBLIC ${PROJECT_SOURCE_DIR})
+# A dataset run's OpenMP wait policy (omp_wait_policy.h), for executables only.
+add_library(grasp_omp_wait_policy OBJECT omp_wait_policy.cc)
+target_include_directories(grasp_omp_wait_policy PUBLIC ${PROJECT_SOURCE_DIR})
 
 add_executable(grasp-stability grasp_stability_main.cc)
 target_link_libraries(grasp-stability PRIVATE grasp::tools grasp_assimp_assert)
@@ -52,7 +55,7 @@ add_executable(grasp-report grasp_report_main.cc)
 target_link_libraries(grasp-report PRIVATE grasp::tools grasp_assimp_assert)
 
 add_executable(grasp-bench grasp_bench_main.cc)
-target_link_libraries(grasp-bench PRIVATE grasp::tools grasp_assimp_assert grasp_process_heap)
+target_link_libraries(grasp-bench PRIVATE grasp::tools grasp_assimp_assert grasp_process_heap grasp_omp_wait_policy)
 
 add_executable(grasp-sim grasp_sim_main.cc)
 target_link_libraries(grasp-sim PRIVATE grasp::tools grasp::trial grasp_assimp_assert OpenMP::OpenMP_CXX)

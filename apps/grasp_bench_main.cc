@@ -25,6 +25,7 @@
 #include "apps/command_line.h"
 #include "apps/file_io.h"
 #include "apps/plan_json.h"
+#include "apps/omp_wait_policy.h"
 #include "apps/process_heap.h"
 #include "apps/plan_options.h"
 
@@ -154,7 +155,8 @@ int Merge(const std::vector<std::string>& inputs, const std::string& out, const 
 }  // namespace
 
 int main(int argc, char** argv) {
-  grasp::io::ConfigureProcessHeap();  // first: the forked jobs inherit it
+  grasp::io::PreferPassiveOpenMpWaiting(argv);  // first: it may start the program again
+  grasp::io::ConfigureProcessHeap();  // the forked jobs inherit it
   CLI::App app{"The grasp planner over a dataset of meshes: one row per mesh (times per stage, candidates and "
                "rejections, stable counts, best ranking value, peak memory, status) in a CSV that survives "
                "interruption, a JSON copy, and a summary. See docs/grasp-bench.md."};

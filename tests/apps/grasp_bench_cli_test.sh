@@ -256,4 +256,18 @@ if [ "$(run "$simdata" "${opts[@]}" --friction 0.5 --simulate 1 --out "$tmp/sim.
 else
   fail "--simulate: $(cat "$tmp/err") $(jq -c '.rows[] | {file, sim_grasps, sim_message}' "$tmp/sim.json" 2>&1)"
 fi
+
+# A dataset run's OpenMP wait policy: idle threads sleep (grasp-bench starts itself again with
+# OMP_WAIT_POLICY=passive; libgomp's spin count 0) unless the user chose a policy, which stays.
+if OMP_DISPLAY_ENV=verbose "$bench" --help >/dev/null 2>"$tmp/err"; grep -q "GOMP_SPINCOUNT" "$tmp/err"; then
+  if [ "$(grep "GOMP_SPINCOUNT" "$tmp/err" | tail -1)" = "  GOMP_SPINCOUNT = '0'" ] \
+     && OMP_WAIT_POLICY=active OMP_DISPLAY_ENV=verbose "$bench" --help >/dev/null 2>"$tmp/err2" \
+     && [ "$(grep -c "GOMP_SPINCOUNT" "$tmp/err2")" -eq 1 ] && grep -q "OMP_WAIT_POLICY = 'ACTIVE'" "$tmp/err2"; then
+    ok
+  else
+    fail "OpenMP wait policy: $(grep -hE "WAIT_POLICY|SPINCOUNT" "$tmp/err" "$tmp/err2" | tr '\n' ' ')"
+  fi
+else
+  echo "note: not libgomp (no GOMP_SPINCOUNT in OMP_DISPLAY_ENV): the wait policy check is libgomp's"
+fi
 finish
