@@ -101,8 +101,8 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
   std::iota(order.begin(), order.end(), 0L);
   // Best first; ties by the contact sites' indices, so the order is total and fixed. Only
   // the first kMaxPlaced are ever placed without a real hand: those are found and sorted
-  // (the whole sort was about 1.5 ms of serial time for 20 000 candidates), the same as the
-  // head of a full sort since the order is total.
+  // (sorting all 19 771 of the mustard bottle took 1.2-1.6 ms of the analyse stage), the
+  // same as the head of a full sort since the order is total.
   auto better = [&](long a, long b) {
     if (ranked.ranks[a].value != ranked.ranks[b].value) return ranked.ranks[a].value > ranked.ranks[b].value;
     return ranked.accepted[a] < ranked.accepted[b];
