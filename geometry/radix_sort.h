@@ -1,7 +1,8 @@
 #pragma once
 // A stable least-significant-digit radix sort by an unsigned integer key: for the serial
-// sorts of the planner's hot path (edge uses while validating a mesh, proposal lists), where
-// a comparison sort's branch misses cost milliseconds before the threads can start.
+// sorts of the planner's hot path (edge uses while validating a mesh, the normal-line grid's
+// voxel visits, proposal lists), where std::sort cost milliseconds of single-threaded time on
+// a 16k-triangle mesh (BENCHMARKS.md, issue 17, fifth round).
 
 #include <algorithm>
 #include <cstddef>
