@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "geometry/mesh_loader.h"
+#include "geometry/surface_query.h"
 
 namespace grasp::planner {
 
@@ -73,6 +74,42 @@ Eigen::Matrix3d ArticulatedHand::FingertipStiffness(int finger, const std::vecto
                                      Eigen::Matrix3d::Identity() / structure_stiffness;
   Eigen::Matrix3d K = compliance.inverse();
   return 0.5 * (K + K.transpose());
+}
+
+namespace {
+
+/// The cell of Finger::on_surface a sphere direction u (unit, in L) falls in, and its centre.
+int SphereCell(const Eigen::Vector3d& u) {
+  const double theta = std::acos(std::clamp(u.z(), -1.0, 1.0)), phi = std::atan2(u.y(), u.x());
+  const int row = std::min(kSurfaceRows - 1, static_cast<int>(theta / M_PI * kSurfaceRows));
+  const int col = std::min(2 * kSurfaceRows - 1, static_cast<int>((phi + M_PI) / (2 * M_PI) * (2 * kSurfaceRows)));
+  return row * 2 * kSurfaceRows + std::max(0, col);
+}
+Eigen::Vector3d SphereCellCentre(int cell) {
+  const int row = cell / (2 * kSurfaceRows), col = cell % (2 * kSurfaceRows);
+  const double theta = (row + 0.5) * M_PI / kSurfaceRows, phi = (col + 0.5) * M_PI / kSurfaceRows - M_PI;
+  return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+}
+/// A pad's cell for in-face coordinates (eu, ew) (m, from the face centre along u_L and
+/// n_L × u_L); -1 off the pad.
+int PadCell(const Finger& f, double eu, double ew) {
+  const double a = (eu + f.half_extent[0]) / (2 * f.half_extent[0]), b = (ew + f.half_extent[1]) / (2 * f.half_extent[1]);
+  if (!(a >= 0 && a <= 1 && b >= 0 && b <= 1)) return -1;
+  return std::min(kSurfaceRows - 1, static_cast<int>(a * kSurfaceRows)) * kSurfaceRows +
+         std::min(kSurfaceRows - 1, static_cast<int>(b * kSurfaceRows));
+}
+
+}  // namespace
+
+bool Finger::OnSurface(const Eigen::Vector3d& p_L) const {
+  if (on_surface.empty()) return true;
+  if (kind == TipKind::kSphere) {
+    const Eigen::Vector3d d = p_L - p_LT;
+    return d.norm() > 0 && on_surface[SphereCell(d.normalized())];
+  }
+  const Eigen::Vector3d e = p_L - p_LT;
+  const int cell = PadCell(*this, u_L.dot(e), n_L.cross(u_L).dot(e));
+  return cell >= 0 && on_surface[cell];
 }
 
 int ArticulatedHand::RigidParentOf(int link) const {
@@ -373,6 +410,103 @@ void BuildFingers(const UrdfHandSpec& spec, const std::string& file, Articulated
   }
 }
 
+/// Finger::on_surface for each finger: every cell's point of the contact geometry tested
+/// against the collision bodies of the tip link's rigid body (posed in the tip link's frame).
+void MapContactSurfaces(ArticulatedHand* hand) {
+  std::vector<Eigen::Isometry3d> X_BL;
+  hand->LinkPoses(hand->preshape, &X_BL);
+  for (Finger& f : hand->fingers) {
+    const int body = hand->RigidParentOf(f.tip_link);
+    struct Triangle {
+      Eigen::Vector3d a, b, c;
+    };
+    std::vector<Triangle> triangles;      // in L, only those near the geometry
+    std::vector<Triangle> all_triangles;  // in L
+    std::vector<std::pair<Eigen::Vector3d, double>> spheres;  // centre in L, radius
+    bool geometry_is_a_body = false;
+    // How far from p_LT the geometry's points lie: a sphere's radius, a pad's half-diagonal.
+    const double reach = f.kind == TipKind::kSphere ? f.radius : f.half_extent.norm();
+    for (std::size_t l = 0; l < hand->links.size(); ++l) {
+      if (hand->RigidParentOf(static_cast<int>(l)) != body) continue;
+      const Eigen::Isometry3d X_LS_base = X_BL[f.tip_link].inverse() * X_BL[l];
+      for (const LinkBody& b : hand->links[l].bodies) {
+        const Eigen::Isometry3d X_LS = X_LS_base * b.X_LS;
+        const geometry::TriangleMesh& m = b.shape.triangles();
+        if (b.shape.kind() == geometry::CollisionShape::Kind::kSphere) {
+          double r = 0;
+          for (Eigen::Index v = 0; v < m.num_vertices(); ++v) r = std::max(r, m.V.row(v).norm());
+          spheres.emplace_back(X_LS.translation(), r);
+          if (f.kind == TipKind::kSphere && (X_LS.translation() - f.p_LT).norm() < 1e-6 && std::abs(r - f.radius) < 1e-6)
+            geometry_is_a_body = true;
+          continue;
+        }
+        for (Eigen::Index t = 0; t < m.num_faces(); ++t) {
+          Triangle tri{X_LS * m.Corner(t, 0), X_LS * m.Corner(t, 1), X_LS * m.Corner(t, 2)};
+          all_triangles.push_back(tri);
+          // Only a triangle that comes within reach + tolerance of p_LT can be near the geometry.
+          if ((geometry::ClosestPointOnTriangle(f.p_LT, tri.a, tri.b, tri.c) - f.p_LT).norm() <= reach + kOnSurfaceTolerance)
+            triangles.push_back(tri);
+        }
+      }
+    }
+    // The rigid body's reach along a direction u (its support function, m from p_LT).
+    std::vector<Eigen::Vector3d> vertices;
+    for (const Triangle& t : all_triangles) vertices.insert(vertices.end(), {t.a, t.b, t.c});
+    auto support = [&](const Eigen::Vector3d& u) {
+      double h = -std::numeric_limits<double>::infinity();
+      for (const auto& [c, r] : spheres) h = std::max(h, (c - f.p_LT).dot(u) + r);
+      for (const Eigen::Vector3d& v : vertices) h = std::max(h, (v - f.p_LT).dot(u));
+      return h;
+    };
+    auto near_surface = [&](const Eigen::Vector3d& p) {
+      for (const auto& [c, r] : spheres)
+        if (std::abs((p - c).norm() - r) <= kOnSurfaceTolerance) return true;
+      for (const Triangle& t : triangles)
+        if ((geometry::ClosestPointOnTriangle(p, t.a, t.b, t.c) - p).squaredNorm() <= kOnSurfaceTolerance * kOnSurfaceTolerance)
+          return true;
+      return false;
+    };
+    const Eigen::Vector3d w_L = f.n_L.cross(f.u_L);
+    const int cells = f.kind == TipKind::kSphere ? 2 * kSurfaceRows * kSurfaceRows : kSurfaceRows * kSurfaceRows;
+    f.on_surface.assign(cells, 0);
+    std::vector<char> exposed(cells, 0);  // on the surface, and nothing of the finger beyond its tangent plane
+    bool everywhere = true;
+    Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+    for (int k = 0; k < cells; ++k) {
+      if (f.kind == TipKind::kSphere) {
+        const Eigen::Vector3d u = SphereCellCentre(k);
+        f.on_surface[k] = geometry_is_a_body || near_surface(f.p_LT + f.radius * u);
+        exposed[k] = f.on_surface[k] && support(u) <= f.radius + kOnSurfaceTolerance;
+        // Weighted by the cell's solid angle (∝ sin θ).
+        if (exposed[k]) axis += std::sqrt(std::max(0.0, 1 - u.z() * u.z())) * u;
+      } else {
+        const double a = ((k / kSurfaceRows) + 0.5) / kSurfaceRows, b = ((k % kSurfaceRows) + 0.5) / kSurfaceRows;
+        f.on_surface[k] = near_surface(f.p_LT + (2 * a - 1) * f.half_extent[0] * f.u_L + (2 * b - 1) * f.half_extent[1] * w_L);
+      }
+      everywhere = everywhere && f.on_surface[k];
+    }
+    if (std::find(f.on_surface.begin(), f.on_surface.end(), 1) == f.on_surface.end())
+      throw std::invalid_argument(hand->name + ": finger '" + f.name + "': its " +
+                                  (f.kind == TipKind::kSphere ? "sphere" : "pad") +
+                                  " lies nowhere on the tip link's collision surface (within 0.5 mm)");
+    if (f.kind == TipKind::kSphere && std::find(exposed.begin(), exposed.end(), 1) == exposed.end())
+      throw std::invalid_argument(hand->name + ": finger '" + f.name +
+                                  "': other collision bodies of its tip reach beyond the sphere wherever it is on the surface");
+    if (everywhere) f.on_surface.clear();
+    if (f.kind != TipKind::kSphere) continue;
+    // The cone: about the exposed cells' mean direction, of their solid angle (equal area; a
+    // cone inscribed in them was tried: 5° for the Barrett's irregular patch, too narrow to reach).
+    f.cone_axis_L = axis.norm() > 0 ? Eigen::Vector3d(axis.normalized()) : Eigen::Vector3d::UnitZ();
+    double solid_angle = 0;
+    for (int k = 0; k < cells; ++k)
+      if (exposed[k]) {
+        const Eigen::Vector3d u = SphereCellCentre(k);
+        solid_angle += std::sqrt(std::max(0.0, 1 - u.z() * u.z())) * (M_PI / kSurfaceRows) * (M_PI / kSurfaceRows);
+      }
+    f.cone_cos = std::max(-1.0, 1 - solid_angle / (2 * M_PI));
+  }
+}
+
 /// A seeded uniform number in [0, 1) (a fixed LCG, so that loading is the same everywhere).
 class Lcg {
  public:
@@ -508,6 +642,7 @@ std::shared_ptr<const ArticulatedHand> LoadUrdfHand(const UrdfHandSpec& spec) {
   hand->LinkPoses(hand->preshape, &X);
   hand->X_BP = X[hand->palm_link];
   FindSelfCollisionPairs(hand.get());
+  MapContactSurfaces(hand.get());
   return hand;
 }
 

@@ -81,7 +81,30 @@ struct Finger {
   Eigen::Vector3d u_L{Eigen::Vector3d::UnitX()};  ///< pad: unit in-face axis of half_extent[0].
   Eigen::Vector2d half_extent{Eigen::Vector2d::Zero()};  ///< pad: half sizes along u_L and n_L × u_L (m).
   std::vector<int> joints;  ///< the moving joints between the root and the tip link, root first.
+  /// Where the contact geometry is the finger's real collision surface: the bodies of the tip
+  /// link and the links fixed to it, within kOnSurfaceTolerance. Sampled at load on the
+  /// geometry's own parameters (a sphere: directions u from its centre, a kSurfaceRows ×
+  /// 2 kSurfaceRows latitude–longitude grid about the tip link's z; a pad: a grid over its face,
+  /// kSurfaceRows × kSurfaceRows cells); empty when the geometry is a collision body itself (a
+  /// sphere primitive of the same centre and radius), which is on the surface everywhere.
+  std::vector<char> on_surface;
+  /// A sphere: the cone of directions (from its centre, in L) about cone_axis_L, cone_cos the
+  /// cosine of its half angle, inside the sphere's exposed cells: on the surface, and no body of
+  /// the tip beyond the sphere's tangent plane there (by more than kOnSurfaceTolerance), so that
+  /// a flat face would touch the sphere first. What the reach steers each contact into (the
+  /// part of a fingertip that touches); cone_cos = -1: anywhere.
+  Eigen::Vector3d cone_axis_L{Eigen::Vector3d::UnitZ()};
+  double cone_cos{-1};
+  /// Is the contact point p_L (m, in the tip link's frame L; on the sphere, or in the pad's
+  /// plane) on the finger's collision surface (the cell of on_surface it falls in)?
+  bool OnSurface(const Eigen::Vector3d& p_L) const;
 };
+
+/// How far the contact geometry may lie from the finger's collision surface (m) for a contact
+/// there to count as the finger's (Finger::on_surface), and how deep the tip link's bodies may
+/// reach into the object, measured along the contact's normal (hand_posing.h).
+inline constexpr double kOnSurfaceTolerance = 5e-4;
+inline constexpr int kSurfaceRows = 64;
 
 /// A hand file's description of the hand on top of its URDF (docs/hands.md). Immutable once
 /// LoadUrdfHand() returns it (shared as shared_ptr<const>): every const member is

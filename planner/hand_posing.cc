@@ -39,12 +39,16 @@ using NormalMatrix =
 using StepVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6 + kMaxHandVariables, 1>;
 using RowBlock = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 6 + kMaxHandVariables>;
 
+/// The reach's residual rows of a finger: a sphere's centre (3), and its cone's row (1) when
+/// the sphere has one; a pad's 5.
+int RowsOf(const Finger& f) { return f.kind == TipKind::kPad ? 5 : f.cone_cos > -1 ? 4 : 3; }
+
 /// One reach problem: the hand, the contacts, and which finger takes each.
 class Reach {
  public:
   Reach(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts, const std::vector<int>& finger)
       : hand_(hand), contacts_(contacts), finger_(finger) {
-    for (int f : finger_) rows_ += hand.fingers[f].kind == TipKind::kSphere ? 3 : 5;
+    for (int f : finger_) rows_ += RowsOf(hand.fingers[f]);
     cols_ = 6 + hand.num_variables();
   }
 
@@ -90,6 +94,22 @@ class Reach {
           J->block(row, 6, 3, hand_.num_variables()) = Jx;
         }
         row += 3;
+        if (f.cone_cos > -1) {
+          // The contact's direction from the centre, -n̂, inside the tip's cone about a (in O):
+          // the hinge of cos α + a · n̂ (≤ 0 inside).
+          const Eigen::Vector3d a_B = X_BL.linear() * f.cone_axis_L, a = R_OB * a_B;
+          const double outside = f.cone_cos + a.dot(k.nhat_C);
+          if (outside > 0) {
+            (*r)[row] = kAngleWeight * outside;
+            if (J) {
+              RowBlock Jax = RowBlock::Zero(3, hand_.num_variables()), unused = RowBlock::Zero(3, hand_.num_variables());
+              joint_columns(p_B, &a_B, &unused, &Jax);
+              J->block<1, 3>(row, 0) = kAngleWeight * k.nhat_C.transpose() * -Skew(a);
+              J->block(row, 6, 1, hand_.num_variables()) = kAngleWeight * k.nhat_C.transpose() * Jax;
+            }
+          }
+          row += 1;
+        }
         continue;
       }
       // A pad: its plane through the contact, its normal against the object's, the contact
@@ -193,9 +213,13 @@ class Reach {
   bool WithinTolerance(const ResidualVector& r, double pad_angle) const {
     int row = 0;
     for (std::size_t i = 0; i < contacts_.size(); ++i) {
-      if (hand_.fingers[finger_[i]].kind == TipKind::kSphere) {
+      const Finger& f = hand_.fingers[finger_[i]];
+      if (f.kind == TipKind::kSphere) {
         if (r.segment<3>(row).norm() > kReachTolerance) return false;
-        row += 3;
+        // The cone steers the solve; where the contact may lie is decided by Finger::on_surface
+        // afterwards, so it is only asked of convergence, not of acceptance.
+        if (f.cone_cos > -1 && pad_angle == kPadAngleTolerance && r[row + 3] > kAngleWeight * 1e-6) return false;
+        row += RowsOf(f);
       } else {
         if (std::abs(r[row]) > kReachTolerance || r.segment<2>(row + 1).norm() > kAngleWeight * std::sin(pad_angle) ||
             r.segment<2>(row + 3).norm() > kReachTolerance)
@@ -303,8 +327,12 @@ std::vector<Start> Starts(const ArticulatedHand& hand, const std::vector<stabili
   return starts;
 }
 
-/// Which check a posture fails, if any. `touching`: the fingertips may touch the object near
-/// their contacts (in the grasp, and while closing onto it); otherwise nothing may.
+/// Which check a posture fails, if any. `touching`: the fingertips touch the object at their
+/// contacts (in the grasp, and while closing onto it); otherwise nothing may. Only the contact
+/// geometry touches: the bodies of each contact's tip link (which carry its sphere or pad)
+/// may reach into the object no deeper than kOnSurfaceTolerance along the contact's normal
+/// (the body backed off by that much must clear it); every other body of the hand, the links
+/// fixed to a tip link included, must clear the object.
 std::optional<CandidateRejection> Collides(const PosingContext& ctx, const std::vector<stability::Contact>& contacts,
                                            const std::vector<int>& finger, const Eigen::Isometry3d& X_OB,
                                            const Eigen::VectorXd& x, bool touching, bool check_self) {
@@ -321,25 +349,36 @@ std::optional<CandidateRejection> Collides(const PosingContext& ctx, const std::
     for (std::size_t l = 0; l < hand.links.size(); ++l)
       for (const LinkBody& body : hand.links[l].bodies)
         if (ctx.table->BodyHits(body.shape, X_OB * X_BL[l] * body.X_LS)) return CandidateRejection::kHandBelowTable;
-  // The contact each link's rigid body may touch, if it carries a fingertip.
-  std::vector<int> contact_of_body(hand.links.size(), -1);
+  // The contact each tip link carries.
+  std::vector<int> contact_of_link(hand.links.size(), -1);
   if (touching)
-    for (std::size_t i = 0; i < contacts.size(); ++i) contact_of_body[hand.RigidParentOf(hand.fingers[finger[i]].tip_link)] = static_cast<int>(i);
+    for (std::size_t i = 0; i < contacts.size(); ++i) contact_of_link[hand.fingers[finger[i]].tip_link] = static_cast<int>(i);
   for (std::size_t l = 0; l < hand.links.size(); ++l) {
-    const int c = contact_of_body[hand.RigidParentOf(static_cast<int>(l))];
+    const int c = contact_of_link[l];
     for (const LinkBody& body : hand.links[l].bodies) {
-      if (c < 0) {  // a yes/no answer is enough
-        if (ctx.object.BodyHits(body.shape, X_OB * X_BL[l] * body.X_LS)) return CandidateRejection::kHandHitsObject;
-        continue;
-      }
-      const std::vector<Eigen::Vector3d> points = ctx.object.BodyContacts(body.shape, X_OB * X_BL[l] * body.X_LS, 16);
-      const Finger& f = hand.fingers[finger[c]];
-      const double zone = f.kind == TipKind::kSphere ? 1.5 * f.radius : f.half_extent.norm() + f.radius;
-      for (const Eigen::Vector3d& p : points)
-        if ((p - contacts[c].p_OC).norm() > zone) return CandidateRejection::kHandHitsObject;
+      Eigen::Isometry3d X_OS = X_OB * X_BL[l] * body.X_LS;
+      if (c >= 0) X_OS.pretranslate(kOnSurfaceTolerance * contacts[c].nhat_C);
+      if (ctx.object.BodyHits(body.shape, X_OS)) return CandidateRejection::kHandHitsObject;
     }
   }
   return std::nullopt;
+}
+
+/// Does every contact lie on its finger's collision surface (Finger::OnSurface)?
+bool ContactsOnFingers(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts,
+                       const std::vector<int>& finger, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& x) {
+  std::vector<Eigen::Isometry3d> X_BL;
+  hand.LinkPoses(x, &X_BL);
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    const Finger& f = hand.fingers[finger[i]];
+    if (f.on_surface.empty()) continue;
+    // The contact point on the geometry: a sphere's point facing the object, or the contact on a pad.
+    const Eigen::Vector3d p_O = f.kind == TipKind::kSphere
+                                    ? Eigen::Vector3d(X_OB * X_BL[f.tip_link] * f.p_LT - f.radius * contacts[i].nhat_C)
+                                    : contacts[i].p_OC;
+    if (!f.OnSurface((X_OB * X_BL[f.tip_link]).inverse() * p_O)) return false;
+  }
+  return true;
 }
 
 Eigen::VectorXd JointTorques(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts,
@@ -439,7 +478,7 @@ std::optional<CandidateRejection> PoseHand(const std::vector<stability::Contact>
     Eigen::Isometry3d X_OB = start.X_OB;
     Eigen::VectorXd x = hand.preshape;
     const Reach reach(hand, contacts, start.finger);
-    if (!reach.Solve(&X_OB, &x)) continue;
+    if (!reach.Solve(&X_OB, &x) || !ContactsOnFingers(hand, contacts, start.finger, X_OB, x)) continue;
     if (const auto hit = Collides(ctx, contacts, start.finger, X_OB, x, /*touching=*/true, /*check_self=*/true)) {
       further(*hit);
       continue;

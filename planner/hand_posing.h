@@ -77,7 +77,8 @@ inline constexpr double kPadMaxTilt = 2.5 * M_PI / 180;
 /// translated by v) X_OB, the variables by x. Per sphere 3 rows (tip centre − target, m); per
 /// pad 5: its plane's distance to the contact (m), its normal's components along two
 /// tangents of the contact (times a 0.02 m weight), and how far the contact lies beyond 80 %
-/// of the pad's half extents. What the solver drives to zero; exposed for the tests.
+/// of the pad's half extents; per sphere with a contact cone (Finger::cone_cos) one more, how
+/// far the contact's direction lies outside it (cos α + a · n̂ when positive, times 0.02 m). What the solver drives to zero; exposed for the tests.
 void ReachResidual(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts,
                    const std::vector<int>& finger, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& x,
                    Eigen::VectorXd* r, Eigen::MatrixXd* J);
@@ -87,9 +88,11 @@ void ReachResidual(const ArticulatedHand& hand, const std::vector<stability::Con
 /// the preshape, fingers assigned to contacts by least distance), a projected
 /// Levenberg–Marquardt solve over the palm pose (6) and the independent joint variables for
 /// each fingertip on its contact (a sphere's centre at p + r n̂; a pad's face through p with
-/// its normal -n̂ and p on the pad), within the joint limits; then the checks, in this
-/// order: the links apart from each other (self_collision_pairs), above the table, apart
-/// from the object except each fingertip's rigid body near its contact, the joint efforts,
+/// its normal -n̂ and p on the pad, a sphere's contact steered into its contact cone), within
+/// the joint limits; each contact on its finger's collision surface (Finger::OnSurface); then
+/// the checks, in this order: the links apart from each other (self_collision_pairs), above
+/// the table, apart from the object except the bodies of each contact's tip link, which may
+/// reach no deeper than kOnSurfaceTolerance along the contact's normal, the joint efforts,
 /// the pre-grasp and the approach path. The first start that passes them all is the
 /// posture. Returns std::nullopt and fills `out`, or the furthest check any start reached.
 std::optional<CandidateRejection> PoseHand(const std::vector<stability::Contact>& contacts,

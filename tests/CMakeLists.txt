@@ -84,8 +84,15 @@ target_link_libraries(object_model_test PRIVATE OpenMP::OpenMP_CXX)  # sets the 
 target_compile_definitions(concurrent_plans_test PRIVATE GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Real hands: re-checked with the test's own URDF walk (tinyxml2) and FCL on the posed meshes.
 find_package(tinyxml2 REQUIRED)
+# The independent re-check of posed hands (own URDF walk, sampled link surfaces, exact signed
+# distance): the hand tests and the hand-recheck tool of BENCHMARKS.md ("Real hands").
+add_library(grasp_hand_recheck planner/hand_recheck.cc)
+target_include_directories(grasp_hand_recheck PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(grasp_hand_recheck PUBLIC grasp::tools tinyxml2::tinyxml2 GTest::gtest)
+add_executable(hand-recheck tools/hand_recheck_main.cc)
+target_link_libraries(hand-recheck PRIVATE grasp_hand_recheck grasp_assimp_assert)
 add_executable(urdf_hand_test planner/urdf_hand_test.cc)
-target_link_libraries(urdf_hand_test PRIVATE grasp::tools tinyxml2::tinyxml2 fcl ccd GTest::gtest_main)
+target_link_libraries(urdf_hand_test PRIVATE grasp_hand_recheck grasp::tools tinyxml2::tinyxml2 fcl ccd GTest::gtest_main)
 target_compile_definitions(urdf_hand_test PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
                                                   GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(urdf_hand_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST 40)

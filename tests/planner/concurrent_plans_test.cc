@@ -74,8 +74,11 @@ TEST(ConcurrentPlansTest, HostThreadsWithTheirOwnObjectsGetTheSequentialResults)
 // std::call_once) are read from every thread.
 TEST(ConcurrentPlansTest, HostThreadsSharingOneUrdfHandAndObjectGetTheSequentialResults) {
   const std::string file = std::string(GRASP_SOURCE_DIR) + "/hands/barrett_bh282/hand.json";
-  const HandModel hand = io::ParseHandJson(io::ReadTextFile(file), file);
+  HandModel hand = io::ParseHandJson(io::ReadTextFile(file), file);
   ASSERT_TRUE(hand.articulated);
+  // The frictionless list only: this test is about threads sharing a hand (its cost counts
+  // under TSan); hand plans with friction are checked in urdf_hand_test.
+  hand.friction.reset();
   GraspPlanRequest request;
   request.max_candidates = 1500;
   request.top_k = 3;

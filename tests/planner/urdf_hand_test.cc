@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -22,6 +23,7 @@
 #include "planner/articulated_hand.h"
 #include "planner/grasp_planner.h"
 #include "planner/hand_posing.h"
+#include "tests/planner/hand_recheck.h"
 
 namespace grasp::planner {
 namespace {
@@ -34,84 +36,7 @@ HandModel LoadHand(const std::string& name) {
   return io::ParseHandJson(io::ReadTextFile(HandFile(name)), HandFile(name));
 }
 
-/// The test's own URDF walk: joints by child link, poses composed from the root.
-class UrdfWalk {
- public:
-  struct Joint {
-    std::string name, type, parent, child, mimic;
-    Eigen::Isometry3d origin{Eigen::Isometry3d::Identity()};
-    Eigen::Vector3d axis{1, 0, 0};
-    double lower{0}, upper{0}, effort{0}, multiplier{1}, offset{0};
-  };
-
-  explicit UrdfWalk(const std::string& path) {
-    tinyxml2::XMLDocument doc;
-    EXPECT_EQ(doc.LoadFile(path.c_str()), tinyxml2::XML_SUCCESS) << path;
-    for (auto* e = doc.RootElement()->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
-      Joint j;
-      j.name = e->Attribute("name");
-      j.type = e->Attribute("type");
-      j.parent = e->FirstChildElement("parent")->Attribute("link");
-      j.child = e->FirstChildElement("child")->Attribute("link");
-      if (auto* o = e->FirstChildElement("origin")) {
-        const Eigen::Vector3d xyz = Triple(o->Attribute("xyz")), rpy = Triple(o->Attribute("rpy"));
-        j.origin.translation() = xyz;
-        j.origin.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                             Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                             Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                                .toRotationMatrix();
-      }
-      if (auto* a = e->FirstChildElement("axis")) j.axis = Triple(a->Attribute("xyz")).normalized();
-      if (auto* l = e->FirstChildElement("limit")) {
-        j.lower = l->DoubleAttribute("lower");
-        j.upper = l->DoubleAttribute("upper");
-        j.effort = l->DoubleAttribute("effort");
-      }
-      if (auto* m = e->FirstChildElement("mimic")) {
-        j.mimic = m->Attribute("joint");
-        j.multiplier = m->DoubleAttribute("multiplier", 1.0);
-        j.offset = m->DoubleAttribute("offset", 0.0);
-      }
-      by_child_[j.child] = joints_.size();
-      joints_.push_back(j);
-    }
-  }
-
-  const std::vector<Joint>& joints() const { return joints_; }
-
-  /// The link's pose in the root frame for named joint values (absent: 0).
-  Eigen::Isometry3d Pose(const std::string& link, const std::map<std::string, double>& q) const {
-    const auto it = by_child_.find(link);
-    if (it == by_child_.end()) return Eigen::Isometry3d::Identity();  // the root
-    const Joint& j = joints_[it->second];
-    Eigen::Isometry3d X = Pose(j.parent, q) * j.origin;
-    const double v = q.count(j.name) ? q.at(j.name) : 0.0;
-    if (j.type == "prismatic") X.translation() += X.linear() * (v * j.axis);
-    else if (j.type == "revolute" || j.type == "continuous") X.linear() = X.linear() * Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
-    return X;
-  }
-
-  /// The joint (in the root frame) of the named joint's child link: axis and origin.
-  void Axis(const std::string& joint, const std::map<std::string, double>& q, Eigen::Vector3d* a, Eigen::Vector3d* o) const {
-    for (const Joint& j : joints_)
-      if (j.name == joint) {
-        const Eigen::Isometry3d X = Pose(j.child, q);
-        *a = X.linear() * j.axis;
-        *o = X.translation();
-      }
-  }
-
- private:
-  static Eigen::Vector3d Triple(const char* text) {
-    Eigen::Vector3d v = Eigen::Vector3d::Zero();
-    if (!text) return v;
-    std::istringstream in(text);
-    in >> v.x() >> v.y() >> v.z();
-    return v;
-  }
-  std::vector<Joint> joints_;
-  std::map<std::string, std::size_t> by_child_;
-};
+using test::UrdfWalk;
 
 TEST(UrdfHandTest, BundledHandsLoadWithTheirJointsAndCouplings) {
   struct Expected {
@@ -365,6 +290,11 @@ std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> FclMesh(const geometry::TriangleMes
   return bvh;
 }
 
+/// How deep any point of a posed hand may be inside the object, and how far a contact may lie
+/// off its finger's collision surface, in the independent re-check (m; the planner's own
+/// bound is kOnSurfaceTolerance, 0.5 mm).
+constexpr double kRecheckTolerance = 1e-3;
+
 /// Every reported grasp of a hand plan, re-checked independently.
 void CheckGrasps(const std::string& name, const HandModel& hand, const GraspPlanResult& result,
                  const geometry::TriangleMesh& mesh) {
@@ -391,6 +321,8 @@ void CheckGrasps(const std::string& name, const HandModel& hand, const GraspPlan
     return X;
   };
   const nlohmann::json plan = io::PlanToJson(result, {"mesh", 1.0, mesh.num_faces()}, hand, {});
+  const test::SampledHand samples(a, 0.0005);
+  const test::SignedDistance signed_distance(mesh);
   int checked = 0;
   for (const char* list : {"grasps", "frictional_grasps"}) {
     for (const nlohmann::json& g : plan[list]) {
@@ -457,25 +389,15 @@ void CheckGrasps(const std::string& name, const HandModel& hand, const GraspPlan
           EXPECT_LE(std::abs(torque[j.name]), j.effort) << where << " " << j.name;
         }
       }
-      // No link within the object but the fingertips near their contacts; none at the
-      // pre-grasp; none below the table (every posed vertex, brute force).
-      std::map<std::string, Eigen::Vector3d> tip_contact;
-      for (std::size_t i = 0; i < g["contacts"].size(); ++i)
-        tip_contact[g["finger_links"][i]] = Eigen::Vector3d(g["contacts"][i]["position"][0],
-                                                            g["contacts"][i]["position"][1],
-                                                            g["contacts"][i]["position"][2]);
+      // Only the tip links that carry a contact touch the object (FCL on the posed link
+      // meshes); none at the pre-grasp; none below the table (every posed vertex, brute force).
+      std::set<std::string> carrying(g["finger_links"].begin(), g["finger_links"].end());
       for (std::size_t l = 0; l < a.links.size(); ++l) {
-        // The fingertip's rigid body: the tip link and the links fixed to it.
-        const std::string tip = a.links[a.RigidParentOf(static_cast<int>(l))].name;
-        std::string carried;
-        for (const Finger& k : a.fingers)
-          if (a.RigidParentOf(k.tip_link) == a.RigidParentOf(static_cast<int>(l))) carried = a.links[k.tip_link].name;
         for (const LinkBody& body : a.links[l].bodies) {
           const Eigen::Isometry3d X = X_OB * walk.Pose(a.links[l].name, q) * body.X_LS;
           for (const Eigen::Vector3d& point : touches(body.shape.triangles(), X)) {
-            ASSERT_FALSE(carried.empty()) << where << ": link " << a.links[l].name << " touches the object at "
-                                          << point.transpose();
-            EXPECT_LT((point - tip_contact[carried]).norm(), 0.045) << where << ": " << a.links[l].name;
+            EXPECT_TRUE(carrying.count(a.links[l].name))
+                << where << ": link " << a.links[l].name << " touches the object at " << point.transpose();
           }
           const Eigen::Isometry3d X_pre = X_OB_pre * walk.Pose(a.links[l].name, q_pre) * body.X_LS;
           EXPECT_TRUE(touches(body.shape.triangles(), X_pre).empty())
@@ -488,6 +410,25 @@ void CheckGrasps(const std::string& name, const HandModel& hand, const GraspPlan
           }
         }
       }
+      // And how deep: every link's surface sampled 0.5 mm apart, each sample's exact signed
+      // distance to the object (the test's own, no FCL): no point of the hand deeper than
+      // kRecheckTolerance, the fingertips included; every contact on its finger's surface.
+      test::PlannedHandGrasp planned;
+      planned.X_OP = pose_of(g["hand_pose"]);
+      planned.q = q;
+      for (std::size_t i = 0; i < g["contacts"].size(); ++i) {
+        const auto& p = g["contacts"][i]["position"];
+        planned.p_OC.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+        planned.finger_links.push_back(g["finger_links"][i].get<std::string>());
+      }
+      const test::HandClearance clearance = test::RecheckHandGrasp(a, walk, samples, signed_distance, planned);
+      for (const auto& d : clearance.links)
+        EXPECT_LE(d.depth, kRecheckTolerance) << where << ": " << d.link << " inside the object at "
+                                              << d.where.transpose() << ", " << d.from_contact * 1e3
+                                              << " mm from " << (d.carries_contact ? "its contact" : "a contact");
+      for (std::size_t i = 0; i < clearance.contact_off_surface.size(); ++i)
+        EXPECT_LE(clearance.contact_off_surface[i], kRecheckTolerance)
+            << where << " contact " << i << " off its finger's collision surface";
     }
   }
   EXPECT_GT(checked, 0) << name << ": no grasp to check";
@@ -517,6 +458,7 @@ TEST(UrdfHandTest, OnATableNoLinkReachesBelowIt) {
   const geometry::TriangleMesh mesh = geometry::LoadMesh(GRASP_SHARED_MESHES "/ycb_006_mustard_bottle.obj").mesh;
   HandModel hand = LoadHand("allegro_right");
   hand.table = TablePlane{Eigen::Vector3d::UnitZ(), mesh.V.col(2).minCoeff()};
+  hand.friction.reset();  // the table is the subject; the frictional list doubles the cost under ASan
   const GraspPlanResult result = PlanGrasps(mesh, hand, SmallRequest(2));
   ASSERT_FALSE(result.grasps.empty() && result.frictional_grasps.empty()) << result.message;
   CheckGrasps("allegro_right on a table", hand, result, mesh);
@@ -576,6 +518,64 @@ TEST(UrdfHandTest, TheStarAndTheFourSidedBoxGraspAreImpossibleForEveryHand) {
   HandPosture posture;
   const auto rejection = internal::PoseHand({On({0, 0.03, 0.085}, {0, 1, 0}), On({0, -0.03, 0.085}, {0, -1, 0})}, ctx, &posture);
   EXPECT_FALSE(rejection.has_value()) << ToString(*rejection);
+}
+
+}  // namespace
+}  // namespace grasp::planner
+
+namespace grasp::planner {
+namespace {
+
+TEST(UrdfHandTest, TheContactMapIsWhereTheTipSphereLiesOnTheFingerMesh) {
+  // The Barrett's fitted sphere against the test's own exact distance to the distal link's
+  // collision mesh: a contact direction counts as the finger's where the sphere lies on it.
+  const HandModel barrett = LoadHand("barrett_bh282");
+  const ArticulatedHand& a = *barrett.articulated;
+  const Finger& f = a.fingers[0];
+  ASSERT_FALSE(f.on_surface.empty());
+  geometry::TriangleMesh tip;  // the tip's rigid body, in the tip link's frame
+  std::vector<Eigen::Isometry3d> X_BL;
+  a.LinkPoses(a.preshape, &X_BL);
+  for (std::size_t l = 0; l < a.links.size(); ++l) {
+    if (a.RigidParentOf(static_cast<int>(l)) != a.RigidParentOf(f.tip_link)) continue;
+    for (const LinkBody& body : a.links[l].bodies) {
+      const geometry::TriangleMesh& m = body.shape.triangles();
+      const Eigen::Isometry3d X = X_BL[f.tip_link].inverse() * X_BL[l] * body.X_LS;
+      const Eigen::Index v0 = tip.num_vertices(), f0 = tip.num_faces();
+      tip.V.conservativeResize(v0 + m.num_vertices(), 3);
+      tip.F.conservativeResize(f0 + m.num_faces(), 3);
+      for (Eigen::Index v = 0; v < m.num_vertices(); ++v) tip.V.row(v0 + v) = (X * Eigen::Vector3d(m.V.row(v))).transpose();
+      tip.F.bottomRows(m.num_faces()) = m.F.array() + static_cast<int>(v0);
+    }
+  }
+  const test::SignedDistance distance(tip);
+  int on = 0, on_in_map = 0, off = 0, off_in_map = 0;
+  constexpr int kDirections = 4000;
+  for (int i = 0; i < kDirections; ++i) {
+    const double z = 1 - (2.0 * i + 1) / kDirections, s = std::sqrt(1 - z * z), phi = i * M_PI * (3 - std::sqrt(5.0));
+    const Eigen::Vector3d p = f.p_LT + f.radius * Eigen::Vector3d(s * std::cos(phi), s * std::sin(phi), z);
+    const double d = distance.Distance(p, 0.01);
+    if (d <= 2.5e-4) {
+      ++on;
+      on_in_map += f.OnSurface(p);
+    } else if (d >= 8e-4) {
+      ++off;
+      off_in_map += f.OnSurface(p);
+    }
+  }
+  EXPECT_GT(on, kDirections / 20) << "the sphere should lie on the mesh over a patch";
+  EXPECT_GE(on_in_map, 0.97 * on) << on_in_map << " of " << on;
+  EXPECT_LE(off_in_map, 0.03 * off) << off_in_map << " of " << off;
+  // The cone the reach steers into is on the finger's inner side (+y of the distal link).
+  EXPECT_GT(f.cone_axis_L.y(), 0.9);
+  // The Allegro's spheres are its collision bodies: on the surface everywhere, and the cone
+  // about the tip's end (+z), the distal box reaching beyond the sphere sideways.
+  const HandModel allegro = LoadHand("allegro_right");
+  for (const Finger& g : allegro.articulated->fingers) {
+    EXPECT_TRUE(g.on_surface.empty()) << g.name;
+    EXPECT_GT(g.cone_axis_L.z(), 0.99) << g.name;
+    EXPECT_GT(g.cone_cos, 0.0) << g.name;
+  }
 }
 
 }  // namespace
