@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""Summary of bench/hand_bench.sh: per hand, the meshes with at least 10 distinct stable
-grasps (stable with or without friction; for the two-jaw Franka hand, stable with friction),
-the rejections by reason summed over the meshes, and the plan time against the fingertip-only
-plan of the same mesh (median and range of the per-mesh ratios)."""
+"""Summary of bench/hand_bench.sh: per hand, the meshes with at least 10 distinct recommended
+grasps (issue 32's count: in `recommended`, planned with the hand file's friction, stable with
+or without friction or stable with friction), the same count by H^s alone (stable with or
+without friction; for the two-jaw Franka hand, either), the rejections by reason summed over
+the meshes, and the plan time against the fingertip-only plan of the same mesh (median and
+range of the per-mesh ratios)."""
 import glob, json, os, statistics, sys
 
 out = sys.argv[1]
@@ -33,7 +35,7 @@ for hand in hands:
         stable, with_friction = StableCount(p, want, hand == "franka_hand")
         good += stable >= 10
         good_with_friction += with_friction >= 10
-        counts.append(stable)
+        counts.append(with_friction)
         statuses[p["status"]] = statuses.get(p["status"], 0) + 1
         for stats_key in ("candidates_rejected", "frictional_candidates_rejected"):
             for k, v in p["stats"][stats_key].items():
@@ -47,11 +49,11 @@ for hand in hands:
         ratios.append(t / t0)
     if not plans:
         continue
-    print("%s: %d meshes; %d with >= 10 distinct stable grasps (%d counting those stable with friction only); "
-          "statuses %s" % (hand, len(plans), good, good_with_friction, statuses))
-    print("  stable grasps per mesh (sorted): %s" % sorted(counts))
-    print("  the fingertip-only plans of the same meshes: %d with >= 10 stable (%d counting those stable with "
-          "friction only)" % (baseline_good, baseline_good_either))
+    print("%s: %d meshes; %d with >= 10 distinct recommended grasps (stable with friction counted); %d by H^s "
+          "alone; statuses %s" % (hand, len(plans), good_with_friction, good, statuses))
+    print("  recommended grasps per mesh (sorted): %s" % sorted(counts))
+    print("  the fingertip-only plans of the same meshes: %d with >= 10 recommended (%d by H^s alone)" %
+          (baseline_good_either, baseline_good))
     print("  hand rejections: %s" % dict(sorted(rejected.items())))
     print("  plan time / fingertip-only plan: median %.2fx (range %.2f-%.2fx); hand plan median %.2f s" %
           (statistics.median(ratios), min(ratios), max(ratios), statistics.median(times)))
