@@ -420,8 +420,8 @@ void MapContactSurfaces(ArticulatedHand* hand) {
     struct Triangle {
       Eigen::Vector3d a, b, c;
     };
-    std::vector<Triangle> triangles;      // in L, only those near the geometry
-    std::vector<Triangle> all_triangles;  // in L
+    std::vector<Triangle> triangles;       // in L, only those near the geometry
+    std::vector<Eigen::Vector3d> vertices;  // every mesh body's, in L
     std::vector<std::pair<Eigen::Vector3d, double>> spheres;  // centre in L, radius
     bool geometry_is_a_body = false;
     // How far from p_LT the geometry's points lie: a sphere's radius, a pad's half-diagonal.
@@ -442,16 +442,18 @@ void MapContactSurfaces(ArticulatedHand* hand) {
         }
         for (Eigen::Index t = 0; t < m.num_faces(); ++t) {
           Triangle tri{X_LS * m.Corner(t, 0), X_LS * m.Corner(t, 1), X_LS * m.Corner(t, 2)};
-          all_triangles.push_back(tri);
-          // Only a triangle that comes within reach + tolerance of p_LT can be near the geometry.
-          if ((geometry::ClosestPointOnTriangle(f.p_LT, tri.a, tri.b, tri.c) - f.p_LT).norm() <= reach + kOnSurfaceTolerance)
+          // Only a triangle that meets the shell of the geometry's points (a sphere's radius ±
+          // the tolerance; a pad's half-diagonal + the tolerance) can be near them.
+          const double nearest = (geometry::ClosestPointOnTriangle(f.p_LT, tri.a, tri.b, tri.c) - f.p_LT).norm();
+          const double farthest = std::max({(tri.a - f.p_LT).norm(), (tri.b - f.p_LT).norm(), (tri.c - f.p_LT).norm()});
+          if (nearest <= reach + kOnSurfaceTolerance &&
+              (f.kind != TipKind::kSphere || farthest >= f.radius - kOnSurfaceTolerance))
             triangles.push_back(tri);
         }
+        for (Eigen::Index v = 0; v < m.num_vertices(); ++v) vertices.push_back(X_LS * Eigen::Vector3d(m.V.row(v)));
       }
     }
     // The rigid body's reach along a direction u (its support function, m from p_LT).
-    std::vector<Eigen::Vector3d> vertices;
-    for (const Triangle& t : all_triangles) vertices.insert(vertices.end(), {t.a, t.b, t.c});
     auto support = [&](const Eigen::Vector3d& u) {
       double h = -std::numeric_limits<double>::infinity();
       for (const auto& [c, r] : spheres) h = std::max(h, (c - f.p_LT).dot(u) + r);
