@@ -258,37 +258,6 @@ bool ClearanceChecker::BodyHits(const CollisionShape& body, const Eigen::Isometr
   return Fcl::Hits(fcl_->float_parts, PlacedIn<float>{body.impl().fcl_float.get(), placed.X.cast<float>()});
 }
 
-std::vector<Eigen::Vector3d> ClearanceChecker::BodyContacts(const CollisionShape& body, const Eigen::Isometry3d& X_OS,
-                                                              int max_contacts) const {
-  // A link mesh collides with the whole OBBRSS tree; a primitive with each part in turn, up
-  // to the count in all (for a mesh left whole, the one tree, as before the parts).
-  const std::size_t limit = static_cast<std::size_t>(std::max(1, max_contacts));
-  const Placed placed{body.impl().fcl.get(), ToFcl(X_OS)};
-  std::vector<Eigen::Vector3d> points;
-  auto collect = [&](const auto& shape, const auto& target) {
-    using S = typename std::decay_t<decltype(shape.X)>::Scalar;
-    fcl::CollisionRequest<S> request(limit - points.size(), /*enable_contact=*/true);
-    fcl::CollisionResult<S> result;
-    fcl::collide(shape.geometry, shape.X, target.geometry, target.X, request, result);
-    for (std::size_t i = 0; i < result.numContacts(); ++i)
-      points.push_back(result.getContact(i).pos.template cast<double>());
-  };
-  if (body.kind() == CollisionShape::Kind::kMesh) {
-    collect(placed, fcl_->BodyTree());
-    return points;
-  }
-  for (const Fcl::Part<double>& part : fcl_->parts) {
-    if (points.size() >= limit) break;
-    collect(placed, Placed{part.bvh.get(), fcl::Transform3d::Identity()});
-  }
-  const PlacedIn<float> float_placed{body.impl().fcl_float.get(), placed.X.cast<float>()};
-  for (const Fcl::Part<float>& part : fcl_->float_parts) {
-    if (points.size() >= limit) break;
-    collect(float_placed, PlacedIn<float>{part.bvh.get(), fcl::Transform3f::Identity()});
-  }
-  return points;
-}
-
 struct SupportPlane::Fcl {
   std::unique_ptr<fcl::Halfspaced> table;  // in O
   Placed Table() const { return {table.get(), fcl::Transform3d::Identity()}; }

@@ -6,7 +6,6 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
-#include <vector>
 
 #include "geometry/collision_shape.h"
 #include "geometry/triangle_mesh.h"
@@ -49,11 +48,6 @@ class ClearanceChecker {
 
   /// Does a posed body (X_OS its frame's pose in O) touch or cut the object?
   bool BodyHits(const CollisionShape& body, const Eigen::Isometry3d& X_OS) const;
-
-  /// Where a posed body (a hand link, X_OS its frame's pose in O) touches or cuts the object:
-  /// up to max_contacts (> 0) points of contact (m, in O), none when they are apart.
-  std::vector<Eigen::Vector3d> BodyContacts(const CollisionShape& body, const Eigen::Isometry3d& X_OS,
-                                            int max_contacts) const;
 
  private:
   struct Fcl;

@@ -2,7 +2,7 @@
 /// @file
 /// A rigid collision body of a robot link (a sphere, box, cylinder or triangle mesh, in its
 /// own frame S, m) and the queries on posed bodies that a hand's collision check needs:
-/// body against body (self-collision), against an object (ClearanceChecker::BodyContacts())
+/// body against body (self-collision), against an object (ClearanceChecker::BodyHits())
 /// and against a table (SupportPlane::BodyHits()). FCL stays inside the geometry module.
 
 #include <Eigen/Geometry>

@@ -473,14 +473,18 @@ void MapContactSurfaces(ArticulatedHand* hand) {
     f.on_surface.assign(cells, 0);
     std::vector<char> exposed(cells, 0);  // on the surface, and nothing of the finger beyond its tangent plane
     bool everywhere = true;
-    Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+    Eigen::Vector3d axis = Eigen::Vector3d::Zero();  // the exposed cells' directions, weighted by sin θ
+    double solid_angle = 0;                          // the exposed cells' (sr)
     for (int k = 0; k < cells; ++k) {
       if (f.kind == TipKind::kSphere) {
         const Eigen::Vector3d u = SphereCellCentre(k);
         f.on_surface[k] = geometry_is_a_body || near_surface(f.p_LT + f.radius * u);
         exposed[k] = f.on_surface[k] && support(u) <= f.radius + kOnSurfaceTolerance;
-        // Weighted by the cell's solid angle (∝ sin θ).
-        if (exposed[k]) axis += std::sqrt(std::max(0.0, 1 - u.z() * u.z())) * u;
+        if (exposed[k]) {  // a cell's solid angle is sin θ dθ dφ
+          const double sin_theta = std::sqrt(std::max(0.0, 1 - u.z() * u.z()));
+          axis += sin_theta * u;
+          solid_angle += sin_theta * (M_PI / kSurfaceRows) * (M_PI / kSurfaceRows);
+        }
       } else {
         const double a = ((k / kSurfaceRows) + 0.5) / kSurfaceRows, b = ((k % kSurfaceRows) + 0.5) / kSurfaceRows;
         f.on_surface[k] = near_surface(f.p_LT + (2 * a - 1) * f.half_extent[0] * f.u_L + (2 * b - 1) * f.half_extent[1] * w_L);
@@ -499,12 +503,6 @@ void MapContactSurfaces(ArticulatedHand* hand) {
     // The cone: about the exposed cells' mean direction, of their solid angle (equal area; a
     // cone inscribed in them was tried: 5° for the Barrett's irregular patch, too narrow to reach).
     f.cone_axis_L = axis.norm() > 0 ? Eigen::Vector3d(axis.normalized()) : Eigen::Vector3d::UnitZ();
-    double solid_angle = 0;
-    for (int k = 0; k < cells; ++k)
-      if (exposed[k]) {
-        const Eigen::Vector3d u = SphereCellCentre(k);
-        solid_angle += std::sqrt(std::max(0.0, 1 - u.z() * u.z())) * (M_PI / kSurfaceRows) * (M_PI / kSurfaceRows);
-      }
     f.cone_cos = std::max(-1.0, 1 - solid_angle / (2 * M_PI));
   }
 }

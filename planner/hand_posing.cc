@@ -161,7 +161,8 @@ class Reach {
   }
 
   /// Projected Levenberg–Marquardt from (X_OB, x); true when every residual is within the
-  /// tolerances (and each pad faces its contact).
+  /// tolerances, each pad faces its contact and each contact lies on its finger's collision
+  /// surface (Finger::OnSurface).
   bool Solve(Eigen::Isometry3d* X_OB, Eigen::VectorXd* x) const {
     ResidualVector r, r_try;
     ReachJacobian J;
@@ -196,21 +197,27 @@ class Reach {
       }
     }
     if (!Converged(r) && !Acceptable(r)) return false;
-    // A pad must face its contact, not turn its back to it.
     hand_.LinkPoses(*x, &X_BL_);
     for (std::size_t i = 0; i < contacts_.size(); ++i) {
       const Finger& f = hand_.fingers[finger_[i]];
-      if (f.kind != TipKind::kPad) continue;
-      const Eigen::Vector3d m = X_OB->linear() * X_BL_[f.tip_link].linear() * f.n_L;
-      if (m.dot(contacts_[i].nhat_C) > -std::cos(kPadMaxTilt)) return false;
+      const Eigen::Isometry3d X_OL = *X_OB * X_BL_[f.tip_link];
+      // A pad must face its contact, not turn its back to it.
+      if (f.kind == TipKind::kPad && (X_OL.linear() * f.n_L).dot(contacts_[i].nhat_C) > -std::cos(kPadMaxTilt))
+        return false;
+      // The contact must lie on the finger's own collision surface: a sphere's point facing the
+      // object, or the contact on a pad.
+      const Eigen::Vector3d p_O = f.kind == TipKind::kSphere
+                                      ? Eigen::Vector3d(X_OL * f.p_LT - f.radius * contacts_[i].nhat_C)
+                                      : contacts_[i].p_OC;
+      if (!f.OnSurface(X_OL.inverse() * p_O)) return false;
     }
     return true;
   }
 
  private:
   /// Every fingertip on its target (kReachTolerance), each pad's normal within `pad_angle`
-  /// (rad) of the contact's opposite.
-  bool WithinTolerance(const ResidualVector& r, double pad_angle) const {
+  /// (rad) of the contact's opposite, and with `in_cones` each sphere's contact in its cone.
+  bool WithinTolerance(const ResidualVector& r, double pad_angle, bool in_cones) const {
     int row = 0;
     for (std::size_t i = 0; i < contacts_.size(); ++i) {
       const Finger& f = hand_.fingers[finger_[i]];
@@ -218,7 +225,7 @@ class Reach {
         if (r.segment<3>(row).norm() > kReachTolerance) return false;
         // The cone steers the solve; where the contact may lie is decided by Finger::on_surface
         // afterwards, so it is only asked of convergence, not of acceptance.
-        if (f.cone_cos > -1 && pad_angle == kPadAngleTolerance && r[row + 3] > kAngleWeight * 1e-6) return false;
+        if (in_cones && f.cone_cos > -1 && r[row + 3] > kAngleWeight * 1e-6) return false;
         row += RowsOf(f);
       } else {
         if (std::abs(r[row]) > kReachTolerance || r.segment<2>(row + 1).norm() > kAngleWeight * std::sin(pad_angle) ||
@@ -230,11 +237,11 @@ class Reach {
     return true;
   }
   /// What the solve iterates toward.
-  bool Converged(const ResidualVector& r) const { return WithinTolerance(r, kPadAngleTolerance); }
+  bool Converged(const ResidualVector& r) const { return WithinTolerance(r, kPadAngleTolerance, /*in_cones=*/true); }
   /// What it accepts when it stops short of that: a pad whose normal cannot be made exactly
   /// opposite the contact's (two pads on normals that are not quite parallel), up to
   /// kPadMaxTilt.
-  bool Acceptable(const ResidualVector& r) const { return WithinTolerance(r, kPadMaxTilt); }
+  bool Acceptable(const ResidualVector& r) const { return WithinTolerance(r, kPadMaxTilt, /*in_cones=*/false); }
 
   const ArticulatedHand& hand_;
   const std::vector<stability::Contact>& contacts_;
@@ -364,23 +371,6 @@ std::optional<CandidateRejection> Collides(const PosingContext& ctx, const std::
   return std::nullopt;
 }
 
-/// Does every contact lie on its finger's collision surface (Finger::OnSurface)?
-bool ContactsOnFingers(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts,
-                       const std::vector<int>& finger, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& x) {
-  std::vector<Eigen::Isometry3d> X_BL;
-  hand.LinkPoses(x, &X_BL);
-  for (std::size_t i = 0; i < contacts.size(); ++i) {
-    const Finger& f = hand.fingers[finger[i]];
-    if (f.on_surface.empty()) continue;
-    // The contact point on the geometry: a sphere's point facing the object, or the contact on a pad.
-    const Eigen::Vector3d p_O = f.kind == TipKind::kSphere
-                                    ? Eigen::Vector3d(X_OB * X_BL[f.tip_link] * f.p_LT - f.radius * contacts[i].nhat_C)
-                                    : contacts[i].p_OC;
-    if (!f.OnSurface((X_OB * X_BL[f.tip_link]).inverse() * p_O)) return false;
-  }
-  return true;
-}
-
 Eigen::VectorXd JointTorques(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts,
                              const std::vector<int>& finger, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& x) {
   std::vector<Eigen::Isometry3d> X_BL;
@@ -478,7 +468,7 @@ std::optional<CandidateRejection> PoseHand(const std::vector<stability::Contact>
     Eigen::Isometry3d X_OB = start.X_OB;
     Eigen::VectorXd x = hand.preshape;
     const Reach reach(hand, contacts, start.finger);
-    if (!reach.Solve(&X_OB, &x) || !ContactsOnFingers(hand, contacts, start.finger, X_OB, x)) continue;
+    if (!reach.Solve(&X_OB, &x)) continue;
     if (const auto hit = Collides(ctx, contacts, start.finger, X_OB, x, /*touching=*/true, /*check_self=*/true)) {
       further(*hit);
       continue;

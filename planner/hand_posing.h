@@ -78,7 +78,8 @@ inline constexpr double kPadMaxTilt = 2.5 * M_PI / 180;
 /// pad 5: its plane's distance to the contact (m), its normal's components along two
 /// tangents of the contact (times a 0.02 m weight), and how far the contact lies beyond 80 %
 /// of the pad's half extents; per sphere with a contact cone (Finger::cone_cos) one more, how
-/// far the contact's direction lies outside it (cos α + a · n̂ when positive, times 0.02 m). What the solver drives to zero; exposed for the tests.
+/// far the contact's direction lies outside it (cos α + a · n̂ when positive, times 0.02 m).
+/// What the solver drives to zero; exposed for the tests.
 void ReachResidual(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts,
                    const std::vector<int>& finger, const Eigen::Isometry3d& X_OB, const Eigen::VectorXd& x,
                    Eigen::VectorXd* r, Eigen::MatrixXd* J);

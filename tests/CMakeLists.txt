@@ -88,7 +88,7 @@ find_package(tinyxml2 REQUIRED)
 # distance): the hand tests and the hand-recheck tool of BENCHMARKS.md ("Real hands").
 add_library(grasp_hand_recheck planner/hand_recheck.cc)
 target_include_directories(grasp_hand_recheck PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(grasp_hand_recheck PUBLIC grasp::tools tinyxml2::tinyxml2 GTest::gtest)
+target_link_libraries(grasp_hand_recheck PUBLIC grasp::tools tinyxml2::tinyxml2)
 add_executable(hand-recheck tools/hand_recheck_main.cc)
 target_link_libraries(hand-recheck PRIVATE grasp_hand_recheck grasp_assimp_assert)
 add_executable(urdf_hand_test planner/urdf_hand_test.cc)

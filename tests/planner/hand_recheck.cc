@@ -1,12 +1,12 @@
 #include "tests/planner/hand_recheck.h"
 
-#include <gtest/gtest.h>
 #include <tinyxml2.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 namespace grasp::planner::test {
 namespace {
@@ -50,8 +50,8 @@ double TriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, cons
 
 UrdfWalk::UrdfWalk(const std::string& path) {
   tinyxml2::XMLDocument doc;
-  EXPECT_EQ(doc.LoadFile(path.c_str()), tinyxml2::XML_SUCCESS) << path;
-  if (!doc.RootElement()) return;
+  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS || !doc.RootElement())
+    throw std::runtime_error(path + ": not a readable URDF");
   for (auto* e = doc.RootElement()->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
     Joint j;
     j.name = e->Attribute("name");
@@ -213,8 +213,7 @@ HandClearance RecheckHandGrasp(const ArticulatedHand& hand, const UrdfWalk& walk
   auto link_index = [&](const std::string& name) {
     for (std::size_t l = 0; l < hand.links.size(); ++l)
       if (hand.links[l].name == name) return static_cast<int>(l);
-    ADD_FAILURE() << "no link " << name;
-    return 0;
+    throw std::runtime_error("the plan names a link the hand has not: " + name);
   };
   // The contact each rigid body carries, if any.
   std::map<int, int> contact_of_body;

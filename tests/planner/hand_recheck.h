@@ -27,7 +27,7 @@ class UrdfWalk {
     Eigen::Vector3d axis{1, 0, 0};
     double lower{0}, upper{0}, effort{0}, multiplier{1}, offset{0};
   };
-  /// Reads the URDF at `path` (a test failure when it does not parse).
+  /// Reads the URDF at `path`. @throws std::runtime_error when it does not parse.
   explicit UrdfWalk(const std::string& path);
   const std::vector<Joint>& joints() const { return joints_; }
   /// The link's pose in the root frame B for named joint values (absent: 0).
@@ -101,7 +101,8 @@ struct HandClearance {
 };
 
 /// Re-checks one posed grasp: FK by `walk` at the reported joints, every sample's depth, and
-/// each contact's distance to its finger's surface.
+/// each contact's distance to its finger's surface. @throws std::runtime_error for a finger
+/// link the hand has not.
 HandClearance RecheckHandGrasp(const ArticulatedHand& hand, const UrdfWalk& walk, const SampledHand& samples,
                                const SignedDistance& object, const PlannedHandGrasp& grasp);
 

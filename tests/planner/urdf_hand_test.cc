@@ -130,6 +130,9 @@ TEST(UrdfHandTest, TheReachJacobianIsTheDerivativeOfItsResidual) {
     EXPECT_GT(r.cwiseAbs().maxCoeff(), 1e-4) << name << ": the residuals are off zero";
     if (a.fingers[0].kind == TipKind::kPad) {
       EXPECT_NE(r[3], 0) << name << ": the pad hinge is active";
+    } else {  // the normal points along the tip's +z: the contact lies outside the contact cone
+      ASSERT_GT(a.fingers[0].cone_cos, -1) << name;
+      EXPECT_GT(r[3], 0) << name << ": the cone's hinge is active";
     }
     const double h = 1e-6;
     for (int c = 0; c < J.cols(); ++c) {
