@@ -29,6 +29,10 @@ constexpr double kAngleWeight = 0.02;
 /// the reach pulls it back.
 constexpr double kPadUsableFraction = 0.8;
 constexpr int kMaxIterations = 80;
+/// A solve stops when kStallIterations iterations have not brought its cost below
+/// kStallRatio of what it was.
+constexpr int kStallIterations = 5;
+constexpr double kStallRatio = 0.25;
 
 /// The reach's matrices, with sizes bounded so that they live on the stack and Eigen uses
 /// its small-matrix kernels: at most 5 fingers × 5 residuals, 6 + kMaxHandVariables columns.
@@ -170,7 +174,14 @@ class Reach {
     Evaluate(*X_OB, *x, &r, &J);
     double cost = r.squaredNorm();
     double lambda = 1e-3;
+    double cost_checked = cost;  // the cost kStallIterations ago
     for (int it = 0; it < kMaxIterations && !Converged(r); ++it) {
+      // A solve that has stopped making progress (a cone or a limit it cannot meet) ends here
+      // rather than at kMaxIterations.
+      if (it > 0 && it % kStallIterations == 0) {
+        if (cost > kStallRatio * cost_checked) break;
+        cost_checked = cost;
+      }
       NormalMatrix A(cols_, cols_);
       A.noalias() = J.transpose().lazyProduct(J);
       const StepVector g = J.transpose().lazyProduct(r);
