@@ -7,8 +7,9 @@ target_link_libraries(geometry_benchmark PRIVATE grasp::geometry fcl ccd benchma
 target_compile_definitions(geometry_benchmark PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 
 add_executable(planner_benchmark planner_benchmark.cc)
-target_link_libraries(planner_benchmark PRIVATE grasp::planner benchmark::benchmark OpenMP::OpenMP_CXX)
-target_compile_definitions(planner_benchmark PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+target_link_libraries(planner_benchmark PRIVATE grasp::planner grasp::io benchmark::benchmark OpenMP::OpenMP_CXX)
+target_compile_definitions(planner_benchmark PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
+                                                     GRASP_HANDS="${PROJECT_SOURCE_DIR}/hands")
 
 # The floor of issue 17 (bench/floor_bench.py): an OBJ read and an RSS tree, in a process of its own.
 add_executable(mesh_floor mesh_floor.cc)

@@ -11,6 +11,8 @@
 #include <string>
 
 #include "geometry/clearance.h"
+#include "apps/file_io.h"
+#include "apps/plan_json.h"
 #include "geometry/mesh_loader.h"
 #include "planner/grasp_planner.h"
 
@@ -35,6 +37,21 @@ void BM_LoadAndBuildBvh(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LoadAndBuildBvh)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Loading a URDF hand (hands/NAME/hand.json): urdfdom, the link meshes by assimp, their FCL
+// BVHs, the self-collision pairs and each finger's contact map. Against BM_LoadAndBuildBvh.
+void BM_LoadUrdfHand(benchmark::State& state, const std::string& name) {
+  const std::string file = std::string(GRASP_HANDS) + "/" + name + "/hand.json";
+  const std::string text = io::ReadTextFile(file);
+  for (auto _ : state) {
+    const planner::HandModel hand = io::ParseHandJson(text, file);
+    benchmark::DoNotOptimize(&hand);
+  }
+}
+BENCHMARK_CAPTURE(BM_LoadUrdfHand, allegro, std::string("allegro_right"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_LoadUrdfHand, barrett, std::string("barrett_bh282"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_LoadUrdfHand, robotiq, std::string("robotiq_3f"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_LoadUrdfHand, franka, std::string("franka_hand"))->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // What `grasp-plan MESH --candidates 10000` does: load, plan, analyse the top 10.
 void BM_PlanEndToEnd(benchmark::State& state) {

@@ -29,7 +29,8 @@ void SurfaceQuery::ForEachFaceNear(const Vector3d& p, double radius, Visit&& vis
       for (int z = lo.z(); z <= hi.z(); ++z) {
         const auto it = face_cells_.find(CellKey(Eigen::Vector3i(x, y, z)));
         if (it == face_cells_.end()) continue;
-        for (int f : it->second) visit(f);
+        for (int f : it->second)
+          if (!visit(f)) return;
       }
     }
   }
@@ -148,7 +149,10 @@ SurfacePoint SurfaceQuery::Project(const Vector3d& p) const {
 std::vector<int> SurfaceQuery::FacesWithin(const Vector3d& p, double radius) const {
   // A face with a point within the radius has its bounding box within the box p ± radius.
   std::vector<int> faces;
-  ForEachFaceNear(p, radius, [&](int f) { faces.push_back(f); });
+  ForEachFaceNear(p, radius, [&](int f) {
+    faces.push_back(f);
+    return true;
+  });
   std::sort(faces.begin(), faces.end());
   faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
   faces.erase(std::remove_if(faces.begin(), faces.end(),
@@ -158,6 +162,16 @@ std::vector<int> SurfaceQuery::FacesWithin(const Vector3d& p, double radius) con
                              }),
               faces.end());
   return faces;
+}
+
+bool SurfaceQuery::AnyFaceWithin(const Vector3d& p, double radius) const {
+  bool found = false;
+  const double r2 = radius * radius;
+  ForEachFaceNear(p, radius, [&](int f) {
+    found = (ClosestPointOnTriangle(p, mesh_.Corner(f, 0), mesh_.Corner(f, 1), mesh_.Corner(f, 2)) - p).squaredNorm() <= r2;
+    return !found;
+  });
+  return found;
 }
 
 bool SurfaceQuery::NearCrease(const Vector3d& p, double radius, const Vector3d* facing) const {

@@ -62,11 +62,13 @@ class SurfaceQuery {
 
   /// The faces with a point within `radius` of p (exact).
   std::vector<int> FacesWithin(const Eigen::Vector3d& p, double radius) const;
+  /// Whether any face has a point within `radius` of p (exact; FacesWithin() non-empty).
+  bool AnyFaceWithin(const Eigen::Vector3d& p, double radius) const;
 
 
  private:
   /// Calls visit(face) for every face whose bounding box overlaps the box p ± radius
-  /// (a face may be visited more than once).
+  /// (a face may be visited more than once), until visit returns false.
   template <typename Visit>
   void ForEachFaceNear(const Eigen::Vector3d& p, double radius, Visit&& visit) const;
 

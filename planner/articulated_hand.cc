@@ -4,6 +4,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cmath>
 #include <filesystem>
@@ -167,8 +168,12 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   return X;
 }
 
+/// The meshes loaded so far, by file and scale: a mesh several links use (the Barrett's three
+/// finger_tip.dae) is read and its BVH built once, and the links share one immutable shape.
+using MeshShapes = std::map<std::pair<std::string, std::array<double, 3>>, geometry::CollisionShape>;
+
 LinkBody MakeBody(const urdf::Collision& c, const std::string& urdf_dir, const std::string& urdf_path,
-                  const std::string& link) {
+                  const std::string& link, MeshShapes* meshes) {
   LinkBody body{geometry::CollisionShape::Sphere(1), ToIsometry(c.origin), ""};
   const std::string where = "link '" + link + "' collision";
   if (!c.geometry) Fail(urdf_path, where + " has no geometry");
@@ -201,14 +206,19 @@ LinkBody MakeBody(const urdf::Collision& c, const std::string& urdf_dir, const s
         const std::filesystem::path path = std::filesystem::path(file).is_absolute()
                                                ? std::filesystem::path(file)
                                                : std::filesystem::path(urdf_dir) / file;
-        geometry::MeshLoadOptions options;
-        options.collada_file_axes = true;  // URDF meshes are in their link's frame as written
-        geometry::TriangleMesh mesh = geometry::LoadMesh(path.string(), options).mesh;
         const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
         if (!scale.allFinite() || (scale.array() <= 0).any())
           Fail(urdf_path, where + ": mesh scale must be finite and > 0");
-        mesh.V = mesh.V * scale.asDiagonal();
-        body.shape = geometry::CollisionShape::Mesh(mesh);
+        const auto key = std::make_pair(path.string(), std::array<double, 3>{scale.x(), scale.y(), scale.z()});
+        auto it = meshes->find(key);
+        if (it == meshes->end()) {
+          geometry::MeshLoadOptions options;
+          options.collada_file_axes = true;  // URDF meshes are in their link's frame as written
+          geometry::TriangleMesh mesh = geometry::LoadMesh(path.string(), options).mesh;
+          mesh.V = mesh.V * scale.asDiagonal();
+          it = meshes->emplace(key, geometry::CollisionShape::Mesh(mesh)).first;
+        }
+        body.shape = it->second;
         body.source = path.string();
         break;
       }
@@ -225,6 +235,7 @@ LinkBody MakeBody(const urdf::Collision& c, const std::string& urdf_dir, const s
 void BuildTree(const urdf::ModelInterface& model, const std::string& urdf_path, ArticulatedHand* hand) {
   const std::string urdf_dir = std::filesystem::path(urdf_path).parent_path().string();
   std::map<std::string, int> link_index;
+  MeshShapes meshes;
   std::vector<urdf::LinkConstSharedPtr> stack{model.getRoot()};
   if (!stack[0]) Fail(urdf_path, "the URDF has no root link");
   while (!stack.empty()) {
@@ -235,7 +246,7 @@ void BuildTree(const urdf::ModelInterface& model, const std::string& urdf_path, 
     HandLink& l = hand->links.emplace_back();
     l.name = link->name;
     for (const urdf::CollisionSharedPtr& c : link->collision_array)
-      if (c) l.bodies.push_back(MakeBody(*c, urdf_dir, urdf_path, link->name));
+      if (c) l.bodies.push_back(MakeBody(*c, urdf_dir, urdf_path, link->name, &meshes));
     if (link->parent_joint) {
       const urdf::Joint& uj = *link->parent_joint;
       HandJoint& j = hand->joints.emplace_back();
@@ -410,100 +421,157 @@ void BuildFingers(const UrdfHandSpec& spec, const std::string& file, Articulated
   }
 }
 
-/// Finger::on_surface for each finger: every cell's point of the contact geometry tested
-/// against the collision bodies of the tip link's rigid body (posed in the tip link's frame).
+/// The collision bodies of a finger's tip (the tip link and the links fixed to it), posed in
+/// the tip link's frame L: what its contact map is made from.
+struct TipBody {
+  const geometry::TriangleMesh* triangles;  ///< the shape's triangles (a sphere's too)
+  bool sphere;
+  Eigen::Isometry3d X_LS;
+};
+
+std::vector<TipBody> TipBodies(const ArticulatedHand& hand, const Finger& f, const std::vector<Eigen::Isometry3d>& X_BL) {
+  std::vector<TipBody> bodies;
+  const int rigid = hand.RigidParentOf(f.tip_link);
+  for (std::size_t l = 0; l < hand.links.size(); ++l) {
+    if (hand.RigidParentOf(static_cast<int>(l)) != rigid) continue;
+    const Eigen::Isometry3d X_LS_base = X_BL[f.tip_link].inverse() * X_BL[l];
+    for (const LinkBody& b : hand.links[l].bodies)
+      bodies.push_back({&b.shape.triangles(), b.shape.kind() == geometry::CollisionShape::Kind::kSphere, X_LS_base * b.X_LS});
+  }
+  return bodies;
+}
+
+/// Whether two fingers have the same contact map: the same contact geometry on the same tip
+/// bodies (equal triangles, poses within 1e-12 m): the Barrett's and the Robotiq's three
+/// fingers, the Allegro's index, middle and ring.
+bool SameMap(const Finger& a, const std::vector<TipBody>& body_a, const Finger& b, const std::vector<TipBody>& body_b) {
+  auto near = [](const auto& x, const auto& y) { return (x - y).cwiseAbs().maxCoeff() <= 1e-12; };
+  if (a.kind != b.kind || !near(a.p_LT, b.p_LT) || std::abs(a.radius - b.radius) > 1e-12 || !near(a.n_L, b.n_L) ||
+      !near(a.u_L, b.u_L) || !near(a.half_extent, b.half_extent) || body_a.size() != body_b.size())
+    return false;
+  for (std::size_t k = 0; k < body_a.size(); ++k) {
+    const TipBody &x = body_a[k], &y = body_b[k];
+    if (x.sphere != y.sphere || !near(x.X_LS.matrix(), y.X_LS.matrix())) return false;
+    if (x.triangles != y.triangles && (x.triangles->V != y.triangles->V || x.triangles->F != y.triangles->F)) return false;
+  }
+  return true;
+}
+
+/// Finger::on_surface and the contact cone of one finger: every cell's point of the contact
+/// geometry tested against the tip's collision bodies.
+void MapContactSurface(const ArticulatedHand& hand, const std::vector<TipBody>& bodies, Finger* finger) {
+  Finger& f = *finger;
+  geometry::TriangleMesh shell;                  // in L, only the triangles near the geometry
+  std::vector<Eigen::Vector3d> far_vertices;      // in L, the mesh vertices beyond a sphere's radius
+  std::vector<std::pair<Eigen::Vector3d, double>> spheres;  // centre in L, radius
+  bool geometry_is_a_body = false;
+  // How far from p_LT the geometry's points lie: a sphere's radius, a pad's half-diagonal.
+  const double reach = f.kind == TipKind::kSphere ? f.radius : f.half_extent.norm();
+  std::vector<Eigen::Vector3d> corners;
+  for (const TipBody& b : bodies) {
+    const geometry::TriangleMesh& m = *b.triangles;
+    if (b.sphere) {
+      double r = 0;
+      for (Eigen::Index v = 0; v < m.num_vertices(); ++v) r = std::max(r, m.V.row(v).norm());
+      spheres.emplace_back(b.X_LS.translation(), r);
+      if (f.kind == TipKind::kSphere && (b.X_LS.translation() - f.p_LT).norm() < 1e-6 && std::abs(r - f.radius) < 1e-6)
+        geometry_is_a_body = true;
+      continue;
+    }
+    for (Eigen::Index t = 0; t < m.num_faces(); ++t) {
+      const Eigen::Vector3d a = b.X_LS * m.Corner(t, 0), c1 = b.X_LS * m.Corner(t, 1), c2 = b.X_LS * m.Corner(t, 2);
+      // Only a triangle that meets the shell of the geometry's points (a sphere's radius ±
+      // the tolerance; a pad's half-diagonal + the tolerance) can be near them.
+      const double nearest = (geometry::ClosestPointOnTriangle(f.p_LT, a, c1, c2) - f.p_LT).norm();
+      const double farthest = std::max({(a - f.p_LT).norm(), (c1 - f.p_LT).norm(), (c2 - f.p_LT).norm()});
+      if (nearest <= reach + kOnSurfaceTolerance && (f.kind != TipKind::kSphere || farthest >= f.radius - kOnSurfaceTolerance))
+        corners.insert(corners.end(), {a, c1, c2});
+    }
+    // Only a vertex beyond the sphere's radius (+ the tolerance) can reach past its tangent planes.
+    for (Eigen::Index v = 0; v < m.num_vertices(); ++v) {
+      const Eigen::Vector3d p_LV = b.X_LS * Eigen::Vector3d(m.V.row(v));
+      if ((p_LV - f.p_LT).norm() > f.radius + kOnSurfaceTolerance) far_vertices.push_back(p_LV);
+    }
+  }
+  shell.V.resize(static_cast<Eigen::Index>(corners.size()), 3);
+  shell.F.resize(static_cast<Eigen::Index>(corners.size() / 3), 3);
+  for (std::size_t k = 0; k < corners.size(); ++k) {
+    shell.V.row(static_cast<Eigen::Index>(k)) = corners[k].transpose();
+    shell.F(static_cast<Eigen::Index>(k / 3), static_cast<Eigen::Index>(k % 3)) = static_cast<int>(k);
+  }
+  // The shell's face grid: a cell's point is tested against the triangles whose boxes it is in.
+  const std::unique_ptr<geometry::SurfaceQuery> near_shell =
+      shell.num_faces() > 0 ? std::make_unique<geometry::SurfaceQuery>(shell) : nullptr;
+  // Does the tip reach beyond the sphere's tangent plane at direction u (its support function
+  // over the spheres and the far vertices, m from p_LT, exceeds the radius + the tolerance)?
+  auto reaches_past = [&](const Eigen::Vector3d& u) {
+    const double limit = f.radius + kOnSurfaceTolerance;
+    for (const auto& [c, r] : spheres)
+      if ((c - f.p_LT).dot(u) + r > limit) return true;
+    for (const Eigen::Vector3d& v : far_vertices)
+      if ((v - f.p_LT).dot(u) > limit) return true;
+    return false;
+  };
+  auto near_surface = [&](const Eigen::Vector3d& p) {
+    for (const auto& [c, r] : spheres)
+      if (std::abs((p - c).norm() - r) <= kOnSurfaceTolerance) return true;
+    return near_shell && near_shell->AnyFaceWithin(p, kOnSurfaceTolerance);
+  };
+  const Eigen::Vector3d w_L = f.n_L.cross(f.u_L);
+  const int cells = f.kind == TipKind::kSphere ? 2 * kSurfaceRows * kSurfaceRows : kSurfaceRows * kSurfaceRows;
+  f.on_surface.assign(cells, 0);
+  bool everywhere = true, any_exposed = false;  // exposed: on the surface, nothing of the tip beyond its tangent plane
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();  // the exposed cells' directions, weighted by sin θ
+  double solid_angle = 0;                          // the exposed cells' (sr)
+  for (int k = 0; k < cells; ++k) {
+    if (f.kind == TipKind::kSphere) {
+      const Eigen::Vector3d u = SphereCellCentre(k);
+      f.on_surface[k] = geometry_is_a_body || near_surface(f.p_LT + f.radius * u);
+      if (f.on_surface[k] && !reaches_past(u)) {  // a cell's solid angle is sin θ dθ dφ
+        const double sin_theta = std::sqrt(std::max(0.0, 1 - u.z() * u.z()));
+        axis += sin_theta * u;
+        solid_angle += sin_theta * (M_PI / kSurfaceRows) * (M_PI / kSurfaceRows);
+        any_exposed = true;
+      }
+    } else {
+      const double a = ((k / kSurfaceRows) + 0.5) / kSurfaceRows, b = ((k % kSurfaceRows) + 0.5) / kSurfaceRows;
+      f.on_surface[k] = near_surface(f.p_LT + (2 * a - 1) * f.half_extent[0] * f.u_L + (2 * b - 1) * f.half_extent[1] * w_L);
+    }
+    everywhere = everywhere && f.on_surface[k];
+  }
+  if (std::find(f.on_surface.begin(), f.on_surface.end(), 1) == f.on_surface.end())
+    throw std::invalid_argument(hand.name + ": finger '" + f.name + "': its " +
+                                (f.kind == TipKind::kSphere ? "sphere" : "pad") +
+                                " lies nowhere on the tip link's collision surface (within 0.5 mm)");
+  if (f.kind == TipKind::kSphere && !any_exposed)
+    throw std::invalid_argument(hand.name + ": finger '" + f.name +
+                                "': other collision bodies of its tip reach beyond the sphere wherever it is on the surface");
+  if (everywhere) f.on_surface.clear();
+  if (f.kind != TipKind::kSphere) return;
+  // The cone: about the exposed cells' mean direction, of their solid angle (equal area; a
+  // cone inscribed in them was tried: 5° for the Barrett's irregular patch, too narrow to reach).
+  f.cone_axis_L = axis.norm() > 0 ? Eigen::Vector3d(axis.normalized()) : Eigen::Vector3d::UnitZ();
+  f.cone_cos = std::max(-1.0, 1 - solid_angle / (2 * M_PI));
+}
+
+/// Every finger's contact map, made once per distinct tip (SameMap) and copied to the others.
 void MapContactSurfaces(ArticulatedHand* hand) {
   std::vector<Eigen::Isometry3d> X_BL;
   hand->LinkPoses(hand->preshape, &X_BL);
-  for (Finger& f : hand->fingers) {
-    const int body = hand->RigidParentOf(f.tip_link);
-    struct Triangle {
-      Eigen::Vector3d a, b, c;
-    };
-    std::vector<Triangle> triangles;       // in L, only those near the geometry
-    std::vector<Eigen::Vector3d> vertices;  // every mesh body's, in L
-    std::vector<std::pair<Eigen::Vector3d, double>> spheres;  // centre in L, radius
-    bool geometry_is_a_body = false;
-    // How far from p_LT the geometry's points lie: a sphere's radius, a pad's half-diagonal.
-    const double reach = f.kind == TipKind::kSphere ? f.radius : f.half_extent.norm();
-    for (std::size_t l = 0; l < hand->links.size(); ++l) {
-      if (hand->RigidParentOf(static_cast<int>(l)) != body) continue;
-      const Eigen::Isometry3d X_LS_base = X_BL[f.tip_link].inverse() * X_BL[l];
-      for (const LinkBody& b : hand->links[l].bodies) {
-        const Eigen::Isometry3d X_LS = X_LS_base * b.X_LS;
-        const geometry::TriangleMesh& m = b.shape.triangles();
-        if (b.shape.kind() == geometry::CollisionShape::Kind::kSphere) {
-          double r = 0;
-          for (Eigen::Index v = 0; v < m.num_vertices(); ++v) r = std::max(r, m.V.row(v).norm());
-          spheres.emplace_back(X_LS.translation(), r);
-          if (f.kind == TipKind::kSphere && (X_LS.translation() - f.p_LT).norm() < 1e-6 && std::abs(r - f.radius) < 1e-6)
-            geometry_is_a_body = true;
-          continue;
-        }
-        for (Eigen::Index t = 0; t < m.num_faces(); ++t) {
-          Triangle tri{X_LS * m.Corner(t, 0), X_LS * m.Corner(t, 1), X_LS * m.Corner(t, 2)};
-          // Only a triangle that meets the shell of the geometry's points (a sphere's radius ±
-          // the tolerance; a pad's half-diagonal + the tolerance) can be near them.
-          const double nearest = (geometry::ClosestPointOnTriangle(f.p_LT, tri.a, tri.b, tri.c) - f.p_LT).norm();
-          const double farthest = std::max({(tri.a - f.p_LT).norm(), (tri.b - f.p_LT).norm(), (tri.c - f.p_LT).norm()});
-          if (nearest <= reach + kOnSurfaceTolerance &&
-              (f.kind != TipKind::kSphere || farthest >= f.radius - kOnSurfaceTolerance))
-            triangles.push_back(tri);
-        }
-        for (Eigen::Index v = 0; v < m.num_vertices(); ++v) vertices.push_back(X_LS * Eigen::Vector3d(m.V.row(v)));
-      }
+  std::vector<std::vector<TipBody>> bodies;
+  for (std::size_t i = 0; i < hand->fingers.size(); ++i) {
+    Finger& f = hand->fingers[i];
+    bodies.push_back(TipBodies(*hand, f, X_BL));
+    std::size_t same = 0;
+    while (same < i && !SameMap(hand->fingers[same], bodies[same], f, bodies[i])) ++same;
+    if (same == i) {
+      MapContactSurface(*hand, bodies[i], &f);
+    } else {
+      const Finger& done = hand->fingers[same];
+      f.on_surface = done.on_surface;
+      f.cone_axis_L = done.cone_axis_L;
+      f.cone_cos = done.cone_cos;
     }
-    // The rigid body's reach along a direction u (its support function, m from p_LT).
-    auto support = [&](const Eigen::Vector3d& u) {
-      double h = -std::numeric_limits<double>::infinity();
-      for (const auto& [c, r] : spheres) h = std::max(h, (c - f.p_LT).dot(u) + r);
-      for (const Eigen::Vector3d& v : vertices) h = std::max(h, (v - f.p_LT).dot(u));
-      return h;
-    };
-    auto near_surface = [&](const Eigen::Vector3d& p) {
-      for (const auto& [c, r] : spheres)
-        if (std::abs((p - c).norm() - r) <= kOnSurfaceTolerance) return true;
-      for (const Triangle& t : triangles)
-        if ((geometry::ClosestPointOnTriangle(p, t.a, t.b, t.c) - p).squaredNorm() <= kOnSurfaceTolerance * kOnSurfaceTolerance)
-          return true;
-      return false;
-    };
-    const Eigen::Vector3d w_L = f.n_L.cross(f.u_L);
-    const int cells = f.kind == TipKind::kSphere ? 2 * kSurfaceRows * kSurfaceRows : kSurfaceRows * kSurfaceRows;
-    f.on_surface.assign(cells, 0);
-    std::vector<char> exposed(cells, 0);  // on the surface, and nothing of the finger beyond its tangent plane
-    bool everywhere = true;
-    Eigen::Vector3d axis = Eigen::Vector3d::Zero();  // the exposed cells' directions, weighted by sin θ
-    double solid_angle = 0;                          // the exposed cells' (sr)
-    for (int k = 0; k < cells; ++k) {
-      if (f.kind == TipKind::kSphere) {
-        const Eigen::Vector3d u = SphereCellCentre(k);
-        f.on_surface[k] = geometry_is_a_body || near_surface(f.p_LT + f.radius * u);
-        exposed[k] = f.on_surface[k] && support(u) <= f.radius + kOnSurfaceTolerance;
-        if (exposed[k]) {  // a cell's solid angle is sin θ dθ dφ
-          const double sin_theta = std::sqrt(std::max(0.0, 1 - u.z() * u.z()));
-          axis += sin_theta * u;
-          solid_angle += sin_theta * (M_PI / kSurfaceRows) * (M_PI / kSurfaceRows);
-        }
-      } else {
-        const double a = ((k / kSurfaceRows) + 0.5) / kSurfaceRows, b = ((k % kSurfaceRows) + 0.5) / kSurfaceRows;
-        f.on_surface[k] = near_surface(f.p_LT + (2 * a - 1) * f.half_extent[0] * f.u_L + (2 * b - 1) * f.half_extent[1] * w_L);
-      }
-      everywhere = everywhere && f.on_surface[k];
-    }
-    if (std::find(f.on_surface.begin(), f.on_surface.end(), 1) == f.on_surface.end())
-      throw std::invalid_argument(hand->name + ": finger '" + f.name + "': its " +
-                                  (f.kind == TipKind::kSphere ? "sphere" : "pad") +
-                                  " lies nowhere on the tip link's collision surface (within 0.5 mm)");
-    if (f.kind == TipKind::kSphere && std::find(exposed.begin(), exposed.end(), 1) == exposed.end())
-      throw std::invalid_argument(hand->name + ": finger '" + f.name +
-                                  "': other collision bodies of its tip reach beyond the sphere wherever it is on the surface");
-    if (everywhere) f.on_surface.clear();
-    if (f.kind != TipKind::kSphere) continue;
-    // The cone: about the exposed cells' mean direction, of their solid angle (equal area; a
-    // cone inscribed in them was tried: 5° for the Barrett's irregular patch, too narrow to reach).
-    f.cone_axis_L = axis.norm() > 0 ? Eigen::Vector3d(axis.normalized()) : Eigen::Vector3d::UnitZ();
-    f.cone_cos = std::max(-1.0, 1 - solid_angle / (2 * M_PI));
   }
 }
 

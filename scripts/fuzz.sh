@@ -36,11 +36,11 @@ run_target() {  # run_target TARGET: exit status of the fuzzer, log in build-fuz
     work=$(mktemp -d)
   fi
   cp -r "tests/fuzz/corpus/${target#fuzz_}/." "$work/"
-  # -timeout: an input taking over 30 s is a hang (a Barrett hand load, with its contact maps, takes over 10 s in this ASan build); -max_len: meshes up to 16 KB, a hand
+  # -timeout: an input taking over 10 s is a hang; -max_len: meshes up to 16 KB, a hand
   # file and its URDF up to 32 KB (the Allegro hand's are 21 KB).
   local status=0 max_len=16384
   [ "$target" = fuzz_urdf_hand ] && max_len=32768
-  "build-fuzz/tests/fuzz/$target" "$work" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 \
+  "build-fuzz/tests/fuzz/$target" "$work" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -max_len="$max_len" -print_final_stats=1 -artifact_prefix="build-fuzz/findings/$target-" \
     >"build-fuzz/$target.log" 2>&1 || status=$?
   echo "$(find "$work" -type f | wc -l)" >"build-fuzz/$target.corpus"

@@ -58,6 +58,31 @@ TEST(SurfaceQueryTest, ProjectionIsTheBruteForceNearestPoint) {
   }
 }
 
+// AnyFaceWithin against the brute-force nearest distance: points near the surface (within a
+// few tolerances of it, where the answer changes) and far from it.
+TEST(SurfaceQueryTest, AnyFaceWithinAgreesWithTheBruteForceDistance) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0, 1);
+  for (TriangleMesh mesh : {testing::MakeIcosphere(0.05, 3), testing::MakeBox(Vector3d(0.1, 0.02, 0.05))}) {
+    OrientAndValidate(&mesh);
+    const SurfaceQuery query(mesh);
+    int inside = 0, outside = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const Eigen::Index f0 = static_cast<Eigen::Index>(rng() % static_cast<std::uint64_t>(mesh.num_faces()));
+      const Vector3d p = (mesh.Corner(f0, 0) + mesh.Corner(f0, 1) + mesh.Corner(f0, 2)) / 3 +
+                         (i % 4 == 0 ? 0.05 : 0.001) * Vector3d(g(rng), g(rng), g(rng));
+      double brute = 1e300;
+      for (Eigen::Index f = 0; f < mesh.num_faces(); ++f)
+        brute = std::min(brute, (ClosestPointOnTriangle(p, mesh.Corner(f, 0), mesh.Corner(f, 1), mesh.Corner(f, 2)) - p).norm());
+      const double radius = 5e-4;
+      EXPECT_EQ(query.AnyFaceWithin(p, radius), brute <= radius) << "distance " << brute;
+      (brute <= radius ? inside : outside)++;
+    }
+    EXPECT_GT(inside, 100);  // both answers are exercised
+    EXPECT_GT(outside, 100);
+  }
+}
+
 TEST(SurfaceQueryTest, CreasesAreFoundAtFingertipScale) {
   // Case: a box: its edges are creases, the middle of a face is not.
   TriangleMesh box = testing::MakeBox(Vector3d(1, 1, 1));

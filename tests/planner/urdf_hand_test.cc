@@ -532,45 +532,48 @@ namespace {
 TEST(UrdfHandTest, TheContactMapIsWhereTheTipSphereLiesOnTheFingerMesh) {
   // The Barrett's fitted sphere against the test's own exact distance to the distal link's
   // collision mesh: a contact direction counts as the finger's where the sphere lies on it.
+  // Every finger: the three share one tip, whose map is made once and copied.
   const HandModel barrett = LoadHand("barrett_bh282");
   const ArticulatedHand& a = *barrett.articulated;
-  const Finger& f = a.fingers[0];
-  ASSERT_FALSE(f.on_surface.empty());
-  geometry::TriangleMesh tip;  // the tip's rigid body, in the tip link's frame
   std::vector<Eigen::Isometry3d> X_BL;
   a.LinkPoses(a.preshape, &X_BL);
-  for (std::size_t l = 0; l < a.links.size(); ++l) {
-    if (a.RigidParentOf(static_cast<int>(l)) != a.RigidParentOf(f.tip_link)) continue;
-    for (const LinkBody& body : a.links[l].bodies) {
-      const geometry::TriangleMesh& m = body.shape.triangles();
-      const Eigen::Isometry3d X = X_BL[f.tip_link].inverse() * X_BL[l] * body.X_LS;
-      const Eigen::Index v0 = tip.num_vertices(), f0 = tip.num_faces();
-      tip.V.conservativeResize(v0 + m.num_vertices(), 3);
-      tip.F.conservativeResize(f0 + m.num_faces(), 3);
-      for (Eigen::Index v = 0; v < m.num_vertices(); ++v) tip.V.row(v0 + v) = (X * Eigen::Vector3d(m.V.row(v))).transpose();
-      tip.F.bottomRows(m.num_faces()) = m.F.array() + static_cast<int>(v0);
+  for (const Finger& f : a.fingers) {
+    SCOPED_TRACE(f.name);
+    ASSERT_FALSE(f.on_surface.empty());
+    geometry::TriangleMesh tip;  // the tip's rigid body, in the tip link's frame
+    for (std::size_t l = 0; l < a.links.size(); ++l) {
+      if (a.RigidParentOf(static_cast<int>(l)) != a.RigidParentOf(f.tip_link)) continue;
+      for (const LinkBody& body : a.links[l].bodies) {
+        const geometry::TriangleMesh& m = body.shape.triangles();
+        const Eigen::Isometry3d X = X_BL[f.tip_link].inverse() * X_BL[l] * body.X_LS;
+        const Eigen::Index v0 = tip.num_vertices(), f0 = tip.num_faces();
+        tip.V.conservativeResize(v0 + m.num_vertices(), 3);
+        tip.F.conservativeResize(f0 + m.num_faces(), 3);
+        for (Eigen::Index v = 0; v < m.num_vertices(); ++v) tip.V.row(v0 + v) = (X * Eigen::Vector3d(m.V.row(v))).transpose();
+        tip.F.bottomRows(m.num_faces()) = m.F.array() + static_cast<int>(v0);
+      }
     }
-  }
-  const test::SignedDistance distance(tip);
-  int on = 0, on_in_map = 0, off = 0, off_in_map = 0;
-  constexpr int kDirections = 4000;
-  for (int i = 0; i < kDirections; ++i) {
-    const double z = 1 - (2.0 * i + 1) / kDirections, s = std::sqrt(1 - z * z), phi = i * M_PI * (3 - std::sqrt(5.0));
-    const Eigen::Vector3d p = f.p_LT + f.radius * Eigen::Vector3d(s * std::cos(phi), s * std::sin(phi), z);
-    const double d = distance.Distance(p, 0.01);
-    if (d <= 2.5e-4) {
-      ++on;
-      on_in_map += f.OnSurface(p);
-    } else if (d >= 8e-4) {
-      ++off;
-      off_in_map += f.OnSurface(p);
+    const test::SignedDistance distance(tip);
+    int on = 0, on_in_map = 0, off = 0, off_in_map = 0;
+    constexpr int kDirections = 3000;
+    for (int i = 0; i < kDirections; ++i) {
+      const double z = 1 - (2.0 * i + 1) / kDirections, s = std::sqrt(1 - z * z), phi = i * M_PI * (3 - std::sqrt(5.0));
+      const Eigen::Vector3d p = f.p_LT + f.radius * Eigen::Vector3d(s * std::cos(phi), s * std::sin(phi), z);
+      const double d = distance.Distance(p, 0.01);
+      if (d <= 2.5e-4) {
+        ++on;
+        on_in_map += f.OnSurface(p);
+      } else if (d >= 8e-4) {
+        ++off;
+        off_in_map += f.OnSurface(p);
+      }
     }
+    EXPECT_GT(on, kDirections / 20) << "the sphere should lie on the mesh over a patch";
+    EXPECT_GE(on_in_map, 0.97 * on) << on_in_map << " of " << on;
+    EXPECT_LE(off_in_map, 0.03 * off) << off_in_map << " of " << off;
+    // The cone the reach steers into is on the finger's inner side (+y of the distal link).
+    EXPECT_GT(f.cone_axis_L.y(), 0.9);
   }
-  EXPECT_GT(on, kDirections / 20) << "the sphere should lie on the mesh over a patch";
-  EXPECT_GE(on_in_map, 0.97 * on) << on_in_map << " of " << on;
-  EXPECT_LE(off_in_map, 0.03 * off) << off_in_map << " of " << off;
-  // The cone the reach steers into is on the finger's inner side (+y of the distal link).
-  EXPECT_GT(f.cone_axis_L.y(), 0.9);
   // The Allegro's spheres are its collision bodies: on the surface everywhere, and the cone
   // about the tip's end (+z), the distal box reaching beyond the sphere sideways.
   const HandModel allegro = LoadHand("allegro_right");
