@@ -7,7 +7,7 @@
 # Usage: bench/hand_bench.sh [OUT_DIR]   (from the project root, after scripts/build.sh)
 # Environment: HANDS="allegro_right ..." runs only those hands; FRICTION=MU gives both
 # plans of each mesh that friction coefficient (grasp-plan --friction) in place of the hand
-# file's.
+# file's; TOP=K plans --top K instead of 20 (issue 32's throughput is at --top 100).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-build/hand-bench}
@@ -20,9 +20,9 @@ for mesh in ../shared/meshes/ycb_*.obj; do
     radius=$(jq '.fingers[0].sphere.radius // ((.fingers[0].pad.extent | min) / 4)' "hands/$hand/hand.json")
     friction=${FRICTION:-$(jq '.friction // empty' "hands/$hand/hand.json")}
     # exit 3 (no stable grasp) is an outcome here, not a failure
-    $plan "$mesh" --hand "hands/$hand/hand.json" ${FRICTION:+--friction "$FRICTION"} --top 20 --threads 2 \
+    $plan "$mesh" --hand "hands/$hand/hand.json" ${FRICTION:+--friction "$FRICTION"} --top "${TOP:-20}" --threads 2 \
       -o "$out/${name}__$hand.json" >/dev/null || true
-    $plan "$mesh" --fingers "$fingers" --tip-radius "$radius" ${friction:+--friction "$friction"} --top 20 --threads 2 \
+    $plan "$mesh" --fingers "$fingers" --tip-radius "$radius" ${friction:+--friction "$friction"} --top "${TOP:-20}" --threads 2 \
       -o "$out/${name}__$hand.tips.json" >/dev/null || true
   done
 done

@@ -4,7 +4,9 @@ grasps (issue 32's count: in `recommended`, planned with the hand file's frictio
 or without friction or stable with friction), the same count by H^s alone (stable with or
 without friction; for the two-jaw Franka hand, either), the rejections by reason summed over
 the meshes, and the plan time against the fingertip-only plan of the same mesh (median and
-range of the per-mesh ratios)."""
+range of the per-mesh ratios), and the throughput: distinct recommended grasps (stable with
+friction counted) per second of plan time, over all meshes and per mesh (issue 32 asks it at
+--top 100, against BODex's 49 grasps/s for the Allegro hand on an RTX 3090)."""
 import glob, json, os, statistics, sys
 
 out = sys.argv[1]
@@ -57,3 +59,7 @@ for hand in hands:
     print("  hand rejections: %s" % dict(sorted(rejected.items())))
     print("  plan time / fingertip-only plan: median %.2fx (range %.2f-%.2fx); hand plan median %.2f s" %
           (statistics.median(ratios), min(ratios), max(ratios), statistics.median(times)))
+    rates = sorted(c / t for c, t in zip(counts, times))
+    print("  throughput: %.1f recommended grasps/s over all meshes (%d in %.1f s); per mesh median %.1f/s "
+          "(range %.1f-%.1f)" % (sum(counts) / sum(times), sum(counts), sum(times), statistics.median(rates),
+                                 rates[0], rates[-1]))
