@@ -224,160 +224,116 @@ std::string NoneStable(const GraspPlanResult& result, const HandModel& hand) {
   return msg.str();
 }
 
-/// Plans on a prepared object; `clock_start` and `deadline` are the plan's.
-GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const GraspPlanRequest& request,
-                       Clock::time_point clock_start, const std::optional<Clock::time_point>& deadline,
-                       std::optional<double> prepare_seconds) {
-  GraspPlanResult result;
-  GraspPlanStats& stats = result.stats;
-  auto stage = [&](PlanStage s) {
-    if (request.on_stage) request.on_stage(s);
-  };
-  auto finish = [&]() {
-    stats.seconds.emplace_back("total", SecondsSince(clock_start));
-    return result;
-  };
-  auto expired = [&]() { return deadline && Clock::now() > *deadline; };
-  if (prepare_seconds) stats.seconds.emplace_back(ToString(PlanStage::kPrepare), *prepare_seconds);
-  result.mesh_report = object.report();
-  result.reference_point = object.reference_point();
-  if (!object.plannable()) {
-    result.status = GraspPlanStatus::kInvalidMesh;
-    result.message = "the mesh has no faces with area";
-    return result;
-  }
-  NoteObject(object, hand, &result.warnings);
-  if (expired()) {
-    EndAtTimeLimit(request, object, prepare_seconds ? "while preparing the mesh" : "before planning", &result);
-    return finish();
-  }
-
-  // Stage: contact sites; everything that depends on one point is decided here.
-  stage(PlanStage::kSites);
-  Clock::time_point t0 = Clock::now();
-  const double max_tilt = request.max_normal_tilt_deg * M_PI / 180.0;
-  const double spacing = SiteSpacing(request, hand, object.report().surface_area);
+/// Stage: contact sites; everything that depends on one point is decided here. Fills the
+/// sites' counts, their seconds and the characteristic length. False when the plan ends here
+/// (the deadline passed, or too few sites hold a fingertip): `result` then says why.
+bool SitesStage(const ObjectModel& object, const HandModel& hand, const GraspPlanRequest& request, double spacing,
+                double max_tilt, const std::optional<Clock::time_point>& deadline, SampledSites* sampled,
+                GraspPlanResult* result) {
+  GraspPlanStats& stats = result->stats;
+  const Clock::time_point t0 = Clock::now();
   // A tip turned by up to max_tilt about its contact sinks up to r (1 - cos max_tilt)
   // into a plane: the per-site test leaves room for that, the final test checks as placed.
   const double site_delta =
       std::max(0.0, request.penetration_tolerance - hand.tip_radius * (1 - std::cos(max_tilt)));
-  const SampledSites sampled = SampleContactSites(object, hand, spacing, request.seed, site_delta, deadline);
-  if (sampled.time_limit_reached) {
-    EndAtTimeLimit(request, object, "while preparing the contact sites", &result);
-    return finish();
+  *sampled = SampleContactSites(object, hand, spacing, request.seed, site_delta, deadline);
+  if (sampled->time_limit_reached) {
+    EndAtTimeLimit(request, object, "while preparing the contact sites", result);
+    return false;
   }
-  const std::vector<ContactSite>& sites = sampled.sites;
+  const std::vector<ContactSite>& sites = sampled->sites;
   stats.sites_sampled = static_cast<int>(sites.size());
-  {
-    std::array<int, kSiteRejectionCount> count{};
-    for (const ContactSite& s : sites) ++count[static_cast<int>(s.rejection)];
-    stats.sites_usable = count[0];
-    for (int k = 1; k < kSiteRejectionCount; ++k)
-      stats.sites_rejected.emplace_back(ToString(static_cast<SiteRejection>(k)), count[k]);
-  }
+  std::array<int, kSiteRejectionCount> count{};
+  for (const ContactSite& s : sites) ++count[static_cast<int>(s.rejection)];
+  stats.sites_usable = count[0];
+  for (int k = 1; k < kSiteRejectionCount; ++k)
+    stats.sites_rejected.emplace_back(ToString(static_cast<SiteRejection>(k)), count[k]);
   stats.seconds.emplace_back(ToString(PlanStage::kSites), SecondsSince(t0));
   if (stats.sites_usable < hand.fingers) {
-    result.status = GraspPlanStatus::kNoGrasp;
-    result.message = TooFewSites(stats, hand);
-    return finish();
+    result->status = GraspPlanStatus::kNoGrasp;
+    result->message = TooFewSites(stats, hand);
+    return false;
   }
-  {
-    std::vector<stability::Contact> usable;
-    for (const ContactSite& s : sites)
-      if (s.usable()) usable.emplace_back().p_OC = s.p_OC;
-    result.characteristic_length = stability::CalcCharacteristicLength(usable, result.reference_point);
+  std::vector<stability::Contact> usable;
+  for (const ContactSite& s : sites)
+    if (s.usable()) usable.emplace_back().p_OC = s.p_OC;
+  result->characteristic_length = stability::CalcCharacteristicLength(usable, result->reference_point);
+  return true;
+}
+
+/// The weight (request.mass or density), at the centre of mass, along gravity, into
+/// result->mass and result->load. False when the mesh cannot give it (`result` says why).
+bool AddWeight(const ObjectModel& object, const HandModel& hand, const GraspPlanRequest& request,
+               GraspPlanResult* result) {
+  if (!request.mass && !request.density) return true;
+  // The weight acts at the centre of mass: the volume centroid, or for a mesh with a few
+  // holes that of the mesh with its holes closed.
+  const geometry::MeshReport& report = object.report();
+  const std::optional<geometry::MassProperties>& mass = report.mass ? report.mass : report.mass_holes_closed;
+  if (request.density && !mass) {
+    result->status = GraspPlanStatus::kInvalidMesh;
+    result->message = "request.density needs a closed mesh (its volume); give the mass instead";
+    return false;
   }
-
-  // The weight, at the centre of mass (the volume centroid), along gravity.
-  if (request.mass || request.density) {
-    // The weight acts at the centre of mass: the volume centroid, or for a mesh with a few
-    // holes that of the mesh with its holes closed.
-    const geometry::MeshReport& report = object.report();
-    const std::optional<geometry::MassProperties>& mass = report.mass ? report.mass : report.mass_holes_closed;
-    if (request.density && !mass) {
-      result.status = GraspPlanStatus::kInvalidMesh;
-      result.message = "request.density needs a closed mesh (its volume); give the mass instead";
-      return finish();
-    }
-    Eigen::Vector3d centre_of_mass = result.reference_point;
-    if (!report.mass && report.mass_holes_closed) {
-      centre_of_mass = report.mass_holes_closed->centroid;
-      result.warnings.push_back("the mesh has " + std::to_string(report.holes) +
-                                " holes: its volume and centre of mass are those with each hole closed by a fan");
-    } else if (!report.mass) {
-      result.warnings.push_back("the mesh is open: its weight is taken to act at the surface centroid");
-    }
-    result.mass = request.mass ? *request.mass : *request.density * mass->volume;
-    const Eigen::Vector3d g = request.gravity ? *request.gravity
-                              : hand.table      ? Eigen::Vector3d(-9.81 * hand.table->nhat)
-                                                : Eigen::Vector3d(0, 0, -9.81);
-    result.load = stability::ExternalLoad{result.mass * g, centre_of_mass};
+  Eigen::Vector3d centre_of_mass = result->reference_point;
+  if (!report.mass && report.mass_holes_closed) {
+    centre_of_mass = report.mass_holes_closed->centroid;
+    result->warnings.push_back("the mesh has " + std::to_string(report.holes) +
+                               " holes: its volume and centre of mass are those with each hole closed by a fan");
+  } else if (!report.mass) {
+    result->warnings.push_back("the mesh is open: its weight is taken to act at the surface centroid");
   }
+  result->mass = request.mass ? *request.mass : *request.density * mass->volume;
+  const Eigen::Vector3d g = request.gravity ? *request.gravity
+                            : hand.table      ? Eigen::Vector3d(-9.81 * hand.table->nhat)
+                                              : Eigen::Vector3d(0, 0, -9.81);
+  result->load = stability::ExternalLoad{result->mass * g, centre_of_mass};
+  return true;
+}
 
-  // Stage: propose contact sets.
-  stage(PlanStage::kGenerate);
-  t0 = Clock::now();
-  const internal::PlacementContext ctx{sites,        hand,   result.reference_point, result.characteristic_length,
-                                       max_tilt,     MaxOffset(spacing), hand.friction, request.min_force_share,
-                                       result.load};
-  const internal::Proposals proposals =
-      internal::ProposeCandidates(ctx, {spacing, max_tilt, request.max_candidates, request.seed}, deadline);
-  stats.seconds.emplace_back(ToString(PlanStage::kGenerate), SecondsSince(t0));
+/// One list's counts in the plan's stats.
+struct ListStats {
+  long* ranked;
+  long* stable;
+  std::vector<std::pair<std::string, long>>* rejected;
+};
 
-  // Stages: rank (place, fit and rank in parallel) and analyse (the best placed exactly,
-  // distinct, analysed fully), for each stiffness model.
-  internal::SelectionSettings selection;
-  selection.top_k = request.top_k;
-  selection.min_separation = request.min_separation ? *request.min_separation : hand.tip_radius;
-  selection.penetration_tolerance = request.penetration_tolerance;
-  selection.analysis.characteristic_length = result.characteristic_length;
-  selection.analysis.load = result.load;
-  selection.analysis.friction = hand.friction;
-  auto rank_and_select = [&](internal::StiffnessModel model, const std::vector<ContactSet>& candidates,
-                             PlanStage rank_stage, PlanStage analyse_stage, long* ranked, long* stable,
-                             std::vector<std::pair<std::string, long>>* rejected) {
-    stage(rank_stage);
-    Clock::time_point t = Clock::now();
-    const internal::Evaluation evaluation =
-        internal::EvaluateProposals(candidates, ctx, request.max_candidates, deadline, true, model);
-    stats.proposals += evaluation.evaluated;
-    stats.budget_reached = stats.budget_reached || evaluation.budget_reached;
-    stats.time_limit_reached = stats.time_limit_reached || evaluation.time_limit_reached;
-    *ranked = static_cast<long>(evaluation.accepted.size());
-    for (const internal::RankValue& r : evaluation.ranks) *stable += r.stable ? 1 : 0;
-    stats.seconds.emplace_back(ToString(rank_stage), SecondsSince(t));
+/// Stages rank (balance, fit and rank `candidates` in parallel) and analyse (the best placed
+/// exactly, distinct, analysed fully) for one stiffness model: the list's grasps.
+std::vector<PlannedGrasp> RankAndSelect(internal::StiffnessModel model, const std::vector<ContactSet>& candidates,
+                                        PlanStage rank_stage, PlanStage analyse_stage,
+                                        const internal::PlacementContext& ctx, const ObjectModel& object,
+                                        const GraspPlanRequest& request, internal::SelectionSettings selection,
+                                        const std::optional<Clock::time_point>& deadline, ListStats list,
+                                        GraspPlanStats* stats) {
+  if (request.on_stage) request.on_stage(rank_stage);
+  Clock::time_point t = Clock::now();
+  const internal::Evaluation evaluation =
+      internal::EvaluateProposals(candidates, ctx, request.max_candidates, deadline, true, model);
+  stats->proposals += evaluation.evaluated;
+  stats->budget_reached = stats->budget_reached || evaluation.budget_reached;
+  stats->time_limit_reached = stats->time_limit_reached || evaluation.time_limit_reached;
+  *list.ranked = static_cast<long>(evaluation.accepted.size());
+  for (const internal::RankValue& r : evaluation.ranks) *list.stable += r.stable ? 1 : 0;
+  stats->seconds.emplace_back(ToString(rank_stage), SecondsSince(t));
 
-    stage(analyse_stage);
-    t = Clock::now();
-    selection.model = model;
-    internal::Selection selected = internal::SelectGrasps(evaluation, ctx, object, selection);
-    RejectionCounts counts = evaluation.rejected;
-    for (int k = 0; k < kCandidateRejectionCount; ++k) counts[k] += selected.rejected[k];
-    *rejected = NamedCounts(counts);
-    stats.seconds.emplace_back(ToString(analyse_stage), SecondsSince(t));
-    return std::move(selected.grasps);
-  };
-  result.grasps = rank_and_select(internal::StiffnessModel::kFrictionless, proposals.frictionless, PlanStage::kRank,
-                                  PlanStage::kAnalyse, &stats.candidates_ranked, &stats.candidates_stable,
-                                  &stats.candidates_rejected);
-  if (!proposals.frictional.empty()) {
-    stats.frictional_ran = true;
-    result.frictional_grasps =
-        rank_and_select(internal::StiffnessModel::kFrictional, proposals.frictional, PlanStage::kRankFrictional,
-                        PlanStage::kAnalyseFrictional, &stats.frictional_candidates_ranked,
-                        &stats.frictional_candidates_stable, &stats.frictional_candidates_rejected);
-  }
-  if (request.robustness.samples > 0) {
-    stage(PlanStage::kRobustness);
-    t0 = Clock::now();
-    AddRobustness(request, ctx, object, &result);
-    stats.seconds.emplace_back(ToString(PlanStage::kRobustness), SecondsSince(t0));
-  }
-  result.recommended = internal::RecommendedOrder(result.grasps, result.frictional_grasps,
-                                                  hand.friction && *hand.friction > 0, selection.min_separation);
+  if (request.on_stage) request.on_stage(analyse_stage);
+  t = Clock::now();
+  selection.model = model;
+  internal::Selection selected = internal::SelectGrasps(evaluation, ctx, object, selection);
+  RejectionCounts counts = evaluation.rejected;
+  for (int k = 0; k < kCandidateRejectionCount; ++k) counts[k] += selected.rejected[k];
+  *list.rejected = NamedCounts(counts);
+  stats->seconds.emplace_back(ToString(analyse_stage), SecondsSince(t));
+  return std::move(selected.grasps);
+}
 
-  if (result.grasps.empty() && result.frictional_grasps.empty()) {
-    result.status = stats.time_limit_reached ? GraspPlanStatus::kTimeLimit : GraspPlanStatus::kNoGrasp;
+/// The plan's status and message from the lists it holds.
+void SetStatus(const ObjectModel& object, const HandModel& hand, const GraspPlanRequest& request,
+               GraspPlanResult* result) {
+  const GraspPlanStats& stats = result->stats;
+  if (result->grasps.empty() && result->frictional_grasps.empty()) {
+    result->status = stats.time_limit_reached ? GraspPlanStatus::kTimeLimit : GraspPlanStatus::kNoGrasp;
     std::ostringstream msg;
     msg << "no equilibrium grasp found";
     if (stats.time_limit_reached) msg << " in the time limit (" << request.time_limit << " s)";
@@ -387,16 +343,86 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
     if (extent > hand.max_span)
       msg << "; the object spans at least " << extent << " m along each of its principal axes, more than the hand's span ("
           << hand.max_span << " m)";
-    result.message = msg.str();
-  } else if (result.recommended.empty()) {
-    result.status = GraspPlanStatus::kNoStableGrasp;
-    result.message = NoneStable(result, hand);
+    result->message = msg.str();
+  } else if (result->recommended.empty()) {
+    result->status = GraspPlanStatus::kNoStableGrasp;
+    result->message = NoneStable(*result, hand);
   } else {
-    result.status = GraspPlanStatus::kSuccess;
-    if (stats.time_limit_reached) result.message = "time limit reached: ranked the candidates found so far";
-    if (result.grasps.empty())
-      result.message = "no frictionless equilibrium grasp found; frictional grasps (inside the friction cones) only";
+    result->status = GraspPlanStatus::kSuccess;
+    if (stats.time_limit_reached) result->message = "time limit reached: ranked the candidates found so far";
+    if (result->grasps.empty())
+      result->message = "no frictionless equilibrium grasp found; frictional grasps (inside the friction cones) only";
   }
+}
+
+/// Plans on a prepared object; `clock_start` and `deadline` are the plan's.
+GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const GraspPlanRequest& request,
+                       Clock::time_point clock_start, const std::optional<Clock::time_point>& deadline,
+                       std::optional<double> prepare_seconds) {
+  GraspPlanResult result;
+  GraspPlanStats& stats = result.stats;
+  auto finish = [&]() {
+    stats.seconds.emplace_back("total", SecondsSince(clock_start));
+    return result;
+  };
+  if (prepare_seconds) stats.seconds.emplace_back(ToString(PlanStage::kPrepare), *prepare_seconds);
+  result.mesh_report = object.report();
+  result.reference_point = object.reference_point();
+  if (!object.plannable()) {
+    result.status = GraspPlanStatus::kInvalidMesh;
+    result.message = "the mesh has no faces with area";
+    return result;
+  }
+  NoteObject(object, hand, &result.warnings);
+  if (deadline && Clock::now() > *deadline) {
+    EndAtTimeLimit(request, object, prepare_seconds ? "while preparing the mesh" : "before planning", &result);
+    return finish();
+  }
+  if (request.on_stage) request.on_stage(PlanStage::kSites);
+  const double max_tilt = request.max_normal_tilt_deg * M_PI / 180.0;
+  const double spacing = SiteSpacing(request, hand, object.report().surface_area);
+  SampledSites sampled;
+  if (!SitesStage(object, hand, request, spacing, max_tilt, deadline, &sampled, &result)) return finish();
+  if (!AddWeight(object, hand, request, &result)) return finish();
+
+  // Stage: propose contact sets.
+  if (request.on_stage) request.on_stage(PlanStage::kGenerate);
+  const Clock::time_point t0 = Clock::now();
+  const internal::PlacementContext ctx{sampled.sites, hand,     result.reference_point, result.characteristic_length,
+                                       max_tilt,      MaxOffset(spacing), hand.friction, request.min_force_share,
+                                       result.load};
+  const internal::Proposals proposals =
+      internal::ProposeCandidates(ctx, {spacing, max_tilt, request.max_candidates, request.seed}, deadline);
+  stats.seconds.emplace_back(ToString(PlanStage::kGenerate), SecondsSince(t0));
+
+  // Stages: rank and analyse, for each stiffness model.
+  internal::SelectionSettings selection;
+  selection.top_k = request.top_k;
+  selection.min_separation = request.min_separation ? *request.min_separation : hand.tip_radius;
+  selection.penetration_tolerance = request.penetration_tolerance;
+  selection.analysis.characteristic_length = result.characteristic_length;
+  selection.analysis.load = result.load;
+  selection.analysis.friction = hand.friction;
+  result.grasps = RankAndSelect(internal::StiffnessModel::kFrictionless, proposals.frictionless, PlanStage::kRank,
+                                PlanStage::kAnalyse, ctx, object, request, selection, deadline,
+                                {&stats.candidates_ranked, &stats.candidates_stable, &stats.candidates_rejected}, &stats);
+  if (!proposals.frictional.empty()) {
+    stats.frictional_ran = true;
+    result.frictional_grasps = RankAndSelect(
+        internal::StiffnessModel::kFrictional, proposals.frictional, PlanStage::kRankFrictional,
+        PlanStage::kAnalyseFrictional, ctx, object, request, selection, deadline,
+        {&stats.frictional_candidates_ranked, &stats.frictional_candidates_stable, &stats.frictional_candidates_rejected},
+        &stats);
+  }
+  if (request.robustness.samples > 0) {
+    if (request.on_stage) request.on_stage(PlanStage::kRobustness);
+    const Clock::time_point t = Clock::now();
+    AddRobustness(request, ctx, object, &result);
+    stats.seconds.emplace_back(ToString(PlanStage::kRobustness), SecondsSince(t));
+  }
+  result.recommended = internal::RecommendedOrder(result.grasps, result.frictional_grasps,
+                                                  hand.friction && *hand.friction > 0, selection.min_separation);
+  SetStatus(object, hand, request, &result);
   return finish();
 }
 
