@@ -18,7 +18,7 @@ plan=build/apps/grasp-plan
 for mesh in ../shared/meshes/ycb_*.obj; do
   name=$(basename "$mesh" .obj)
   table=()
-  [ -n "${TABLE:-}" ] && table=(--table "$(awk '$1 == "v" && (min == "" || $4 < min) { min = $4 } END { printf "%.9g", min }' "$mesh")")
+  [ -n "${TABLE:-}" ] && table=(--table "$(awk '$1 == "v" && (min == "" || $4 < min) { min = $4 } END { printf "%.17g", min }' "$mesh")")
   for hand in ${HANDS:-allegro_right barrett_bh282 robotiq_3f franka_hand}; do
     fingers=$(jq '.fingers | length' "hands/$hand/hand.json")
     radius=$(jq '.fingers[0].sphere.radius // ((.fingers[0].pad.extent | min) / 4)' "hands/$hand/hand.json")
