@@ -9,7 +9,8 @@
 # plans of each mesh that friction coefficient (grasp-plan --friction) in place of the hand
 # file's; TOP=K plans --top K instead of 20 (issue 32's throughput is at --top 100); TABLE=1
 # plans both on a table under the mesh as it rests: a YCB scan's frame is the turntable's, z up
-# (each object was scanned standing on it), so the table is the plane z = the lowest vertex's z.
+# (each object was scanned standing on it), so the table is the plane z = the lowest vertex's z
+# less 1 nm (the OBJ reader rounds coordinates to float).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-build/hand-bench}
@@ -18,7 +19,7 @@ plan=build/apps/grasp-plan
 for mesh in ../shared/meshes/ycb_*.obj; do
   name=$(basename "$mesh" .obj)
   table=()
-  [ -n "${TABLE:-}" ] && table=(--table "$(awk '$1 == "v" && (min == "" || $4 < min) { min = $4 } END { printf "%.17g", min }' "$mesh")")
+  [ -n "${TABLE:-}" ] && table=(--table "$(awk '$1 == "v" && (min == "" || $4 < min) { min = $4 } END { printf "%.17g", min - 1e-9 }' "$mesh")")
   for hand in ${HANDS:-allegro_right barrett_bh282 robotiq_3f franka_hand}; do
     fingers=$(jq '.fingers | length' "hands/$hand/hand.json")
     radius=$(jq '.fingers[0].sphere.radius // ((.fingers[0].pad.extent | min) / 4)' "hands/$hand/hand.json")
