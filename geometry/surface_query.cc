@@ -22,8 +22,11 @@ long long CellKey(const Eigen::Vector3i& c) {
 
 template <typename Visit>
 void SurfaceQuery::ForEachFaceNear(const Vector3d& p, double radius, Visit&& visit) const {
-  const Eigen::Vector3i lo = ((p.array() - radius) / face_cell_).floor().cast<int>().matrix().cwiseMax(face_lo_);
-  const Eigen::Vector3i hi = ((p.array() + radius) / face_cell_).floor().cast<int>().matrix().cwiseMin(face_hi_);
+  // Clamped to the occupied cells before the cast to int: a query far from a tiny mesh (cells
+  // of 1e-150 m) would otherwise overflow it.
+  const Eigen::Array3d lo_cell = face_lo_.cast<double>().array() - 1, hi_cell = face_hi_.cast<double>().array() + 1;
+  const Eigen::Vector3i lo = ((p.array() - radius) / face_cell_).floor().max(lo_cell).min(hi_cell).cast<int>().matrix().cwiseMax(face_lo_);
+  const Eigen::Vector3i hi = ((p.array() + radius) / face_cell_).floor().max(lo_cell).min(hi_cell).cast<int>().matrix().cwiseMin(face_hi_);
   for (int x = lo.x(); x <= hi.x(); ++x) {
     for (int y = lo.y(); y <= hi.y(); ++y) {
       for (int z = lo.z(); z <= hi.z(); ++z) {

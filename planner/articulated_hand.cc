@@ -452,7 +452,9 @@ bool SameMap(const Finger& a, const std::vector<TipBody>& body_a, const Finger& 
   for (std::size_t k = 0; k < body_a.size(); ++k) {
     const TipBody &x = body_a[k], &y = body_b[k];
     if (x.sphere != y.sphere || !near(x.X_LS.matrix(), y.X_LS.matrix())) return false;
-    if (x.triangles != y.triangles && (x.triangles->V != y.triangles->V || x.triangles->F != y.triangles->F)) return false;
+    if (x.triangles == y.triangles) continue;  // one shape (a mesh file several links use)
+    const geometry::TriangleMesh &mx = *x.triangles, &my = *y.triangles;
+    if (mx.V.rows() != my.V.rows() || mx.F.rows() != my.F.rows() || mx.V != my.V || mx.F != my.F) return false;
   }
   return true;
 }

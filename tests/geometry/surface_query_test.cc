@@ -81,6 +81,13 @@ TEST(SurfaceQueryTest, AnyFaceWithinAgreesWithTheBruteForceDistance) {
     EXPECT_GT(inside, 100);  // both answers are exercised
     EXPECT_GT(outside, 100);
   }
+  // A query far from a tiny mesh (cells of about 1e-151 m, the cell index clamped before its
+  // cast to int): no face.
+  TriangleMesh tiny = testing::MakeIcosphere(0.05, 1);
+  tiny.V *= 1e-150;
+  const SurfaceQuery query(tiny);
+  EXPECT_FALSE(query.AnyFaceWithin(Vector3d(1, -2, 3), 5e-4));
+  EXPECT_TRUE(query.AnyFaceWithin(Vector3d::Zero(), 5e-4));
 }
 
 TEST(SurfaceQueryTest, CreasesAreFoundAtFingertipScale) {
