@@ -10,9 +10,9 @@
 #include <map>
 #include <string>
 
-#include "geometry/clearance.h"
 #include "apps/file_io.h"
 #include "apps/plan_json.h"
+#include "geometry/clearance.h"
 #include "geometry/mesh_loader.h"
 #include "planner/grasp_planner.h"
 

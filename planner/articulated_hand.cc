@@ -464,7 +464,7 @@ bool SameMap(const Finger& a, const std::vector<TipBody>& body_a, const Finger& 
 void MapContactSurface(const ArticulatedHand& hand, const std::vector<TipBody>& bodies, Finger* finger) {
   Finger& f = *finger;
   geometry::TriangleMesh shell;                  // in L, only the triangles near the geometry
-  std::vector<Eigen::Vector3d> far_vertices;      // in L, the mesh vertices beyond a sphere's radius
+  std::vector<Eigen::Vector3d> far_vertices;      // in L, a sphere's: the mesh vertices beyond its radius
   std::vector<std::pair<Eigen::Vector3d, double>> spheres;  // centre in L, radius
   bool geometry_is_a_body = false;
   // How far from p_LT the geometry's points lie: a sphere's radius, a pad's half-diagonal.
@@ -489,8 +489,9 @@ void MapContactSurface(const ArticulatedHand& hand, const std::vector<TipBody>& 
       if (nearest <= reach + kOnSurfaceTolerance && (f.kind != TipKind::kSphere || farthest >= f.radius - kOnSurfaceTolerance))
         corners.insert(corners.end(), {a, c1, c2});
     }
-    // Only a vertex beyond the sphere's radius (+ the tolerance) can reach past its tangent planes.
-    for (Eigen::Index v = 0; v < m.num_vertices(); ++v) {
+    // Only a vertex beyond the sphere's radius (+ the tolerance) can reach past its tangent
+    // planes (a pad has no cone, so needs none).
+    for (Eigen::Index v = 0; v < m.num_vertices() && f.kind == TipKind::kSphere; ++v) {
       const Eigen::Vector3d p_LV = b.X_LS * Eigen::Vector3d(m.V.row(v));
       if ((p_LV - f.p_LT).norm() > f.radius + kOnSurfaceTolerance) far_vertices.push_back(p_LV);
     }

@@ -28,6 +28,14 @@ Vector3d ReferenceClosest(const Vector3d& p, const Vector3d& a, const Vector3d& 
   return best;
 }
 
+// The distance from p to the mesh by every face in turn.
+double BruteForceDistance(const TriangleMesh& mesh, const Vector3d& p) {
+  double d = 1e300;
+  for (Eigen::Index f = 0; f < mesh.num_faces(); ++f)
+    d = std::min(d, (ClosestPointOnTriangle(p, mesh.Corner(f, 0), mesh.Corner(f, 1), mesh.Corner(f, 2)) - p).norm());
+  return d;
+}
+
 TEST(SurfaceQueryTest, ClosestPointOnTriangleMatchesAnIndependentFormulation) {
   std::mt19937_64 rng(1);
   std::normal_distribution<double> g(0, 1);
@@ -47,10 +55,7 @@ TEST(SurfaceQueryTest, ProjectionIsTheBruteForceNearestPoint) {
     const SurfaceQuery query(mesh);
     for (int i = 0; i < 300; ++i) {
       const Vector3d p = (i % 3 == 0 ? 0.3 : 0.06) * Vector3d(g(rng), g(rng), g(rng));
-      double brute = 1e300;
-      for (Eigen::Index f = 0; f < mesh.num_faces(); ++f) {
-        brute = std::min(brute, (ClosestPointOnTriangle(p, mesh.Corner(f, 0), mesh.Corner(f, 1), mesh.Corner(f, 2)) - p).norm());
-      }
+      const double brute = BruteForceDistance(mesh, p);
       const SurfacePoint s = query.Project(p);
       EXPECT_EQ(s.distance, brute);
       EXPECT_NEAR((s.p_OS - p).norm(), s.distance, 1e-15);
@@ -71,9 +76,7 @@ TEST(SurfaceQueryTest, AnyFaceWithinAgreesWithTheBruteForceDistance) {
       const Eigen::Index f0 = static_cast<Eigen::Index>(rng() % static_cast<std::uint64_t>(mesh.num_faces()));
       const Vector3d p = (mesh.Corner(f0, 0) + mesh.Corner(f0, 1) + mesh.Corner(f0, 2)) / 3 +
                          (i % 4 == 0 ? 0.05 : 0.001) * Vector3d(g(rng), g(rng), g(rng));
-      double brute = 1e300;
-      for (Eigen::Index f = 0; f < mesh.num_faces(); ++f)
-        brute = std::min(brute, (ClosestPointOnTriangle(p, mesh.Corner(f, 0), mesh.Corner(f, 1), mesh.Corner(f, 2)) - p).norm());
+      const double brute = BruteForceDistance(mesh, p);
       const double radius = 5e-4;
       EXPECT_EQ(query.AnyFaceWithin(p, radius), brute <= radius) << "distance " << brute;
       (brute <= radius ? inside : outside)++;
