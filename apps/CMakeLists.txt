@@ -18,7 +18,7 @@ set(GRASP_REPORT_ORBIT "${GRASP_REPORT_ORBITCONTROLS}")
 configure_file(report/report_assets.cc.in ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${GRASP_REPORT_FILES})
 
-add_library(grasp_io grasp_json.cc mesh_report_io.cc plan_json.cc file_io.cc report_html.cc plan_scene.cc
+add_library(grasp_io grasp_json.cc mesh_report_io.cc plan_json.cc plan_read.cc file_io.cc report_html.cc plan_scene.cc
                      ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc)
 add_library(grasp::io ALIAS grasp_io)
 target_include_directories(grasp_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

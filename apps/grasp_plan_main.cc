@@ -172,7 +172,8 @@ int main(int argc, char** argv) {
       std::cerr << "grasp-plan: warning: " << mesh_path << ": " << w << "\n";
     for (const std::string& w : result.warnings) std::cerr << "grasp-plan: warning: " << mesh_path << ": " << w << "\n";
 
-    const grasp::io::PlannedMeshInfo info{mesh_path, load.scale_to_m, static_cast<long>(loaded.mesh.num_faces())};
+    const grasp::io::PlannedMeshInfo info{mesh_path, load.scale_to_m, static_cast<long>(loaded.mesh.num_faces()),
+                                          loaded.report.warnings};
     nlohmann::json plan_json;
     if (format != "csv" || !report_path.empty()) {
       plan_json = grasp::io::PlanToJson(result, info, hand, request);

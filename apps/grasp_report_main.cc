@@ -28,14 +28,13 @@ int main(int argc, char** argv) {
     grasp::io::CheckOutputPath(out_path);
     const nlohmann::json plan = grasp::io::ParsePlanJson(grasp::io::ReadTextFile(plan_path), plan_path);
     grasp::geometry::MeshLoadOptions load;
-    const nlohmann::json& mesh_info = plan.at("mesh");
+    const nlohmann::json& mesh_info = plan.at("mesh");  // validated: file a string, units_scale > 0, where present
     if (mesh_path.empty()) {
-      if (!mesh_info.contains("file") || !mesh_info["file"].is_string())
+      if (!mesh_info.contains("file"))
         throw std::invalid_argument(plan_path + ": mesh.file: missing; give the mesh with --mesh");
       mesh_path = mesh_info["file"].get<std::string>();
     }
-    if (mesh_info.contains("units_scale") && mesh_info["units_scale"].is_number())
-      load.scale_to_m = mesh_info["units_scale"].get<double>();
+    if (mesh_info.contains("units_scale")) load.scale_to_m = mesh_info["units_scale"].get<double>();
     const grasp::geometry::LoadedMesh mesh = grasp::io::LoadMeshIsolated(mesh_path, load);
     grasp::planner::HandModel hand;
     const nlohmann::json& hand_info = plan.at("hand");

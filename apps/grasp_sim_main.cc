@@ -115,12 +115,10 @@ int main(int argc, char** argv) {
     grasp::geometry::MeshLoadOptions load;
     std::string mesh_path = mesh_override;
     if (mesh_path.empty()) {
-      const json& mesh = plan.at("mesh");
-      if (!mesh.contains("file") || !mesh["file"].is_string())
-        throw std::invalid_argument(plan_path + ": mesh.file: expected a string (or give --mesh)");
+      const json& mesh = plan.at("mesh");  // validated: file a string, units_scale > 0, where present
+      if (!mesh.contains("file")) throw std::invalid_argument(plan_path + ": mesh.file: missing (give --mesh)");
       mesh_path = mesh["file"].get<std::string>();
-      if (mesh.contains("units_scale") && mesh["units_scale"].is_number())
-        load.scale_to_m = mesh["units_scale"].get<double>();
+      if (mesh.contains("units_scale")) load.scale_to_m = mesh["units_scale"].get<double>();
     }
     const json& request = plan.at("request");
     if (!mass && request.contains("mass") && request["mass"].is_number()) mass = request["mass"].get<double>();

@@ -322,6 +322,7 @@ json HandToJson(const planner::HandModel& hand) {
 json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& mesh,
                 const planner::HandModel& hand, const planner::GraspPlanRequest& request) {
   json j;
+  j["schema_version"] = kPlanSchemaVersion;
   const geometry::MeshReport& m = result.mesh_report;
   j["mesh"] = {{"file", mesh.file},
                {"triangles", mesh.triangles},
@@ -333,6 +334,9 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
                {"centroid_is_volumetric", m.centroid_is_volumetric},
                {"surface_area", m.surface_area},
                {"volume", m.mass ? json(m.mass->volume) : json(nullptr)}};
+  json mesh_warnings = mesh.warnings;
+  for (const std::string& w : m.warnings) mesh_warnings.push_back(w);
+  j["mesh"]["warnings"] = mesh_warnings;
   j["hand"] = HandToJson(hand);
   j["request"] = {{"max_candidates", request.max_candidates},
                   {"top_k", request.top_k},
@@ -516,23 +520,6 @@ std::string FormatPlanTable(const planner::GraspPlanResult& result, int rows) {
     FormatRows(out, result.frictional_grasps, rows, true);
   }
   return out.str();
-}
-
-json ParsePlanJson(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
-  }
-  if (!j.is_object()) throw std::invalid_argument(source + ": a plan is a JSON object");
-  for (const char* key : {"status", "message", "grasps", "frictional_grasps", "recommended", "reference_point",
-                          "characteristic_length", "stats", "hand", "request", "mesh"})
-    if (!j.contains(key)) throw std::invalid_argument(source + ": not a plan: missing field '" + key + "'");
-  for (const char* key : {"grasps", "frictional_grasps", "recommended"})
-    if (!j[key].is_array()) throw std::invalid_argument(source + ": field '" + key + "' must be an array");
-  if (!j["status"].is_string()) throw std::invalid_argument(source + ": field 'status' must be a string");
-  return j;
 }
 
 }  // namespace grasp::io

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "planner/grasp_planner.h"
 
@@ -45,6 +46,9 @@ struct PlannedMeshInfo {
   std::string file;
   double units_scale{1.0};  ///< metres per file unit.
   long triangles{0};  ///< as loaded (a coarse mesh is planned on after a flat split).
+  /// The loader's warnings (suspicious units, dropped faces: MeshLoadReport::warnings);
+  /// the plan's `mesh.warnings` has these, then the validation's (open, non-manifold, ...).
+  std::vector<std::string> warnings;
 };
 
 /// The whole plan (docs/grasp-plan.md): mesh, hand, request, reference point, L, the
@@ -55,9 +59,23 @@ struct PlannedMeshInfo {
 nlohmann::json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& mesh,
                           const planner::HandModel& hand, const planner::GraspPlanRequest& request);
 
-/// A plan JSON document (grasp-plan's) from its text.
-/// @throws std::invalid_argument naming `source` when the text is not JSON or lacks a
-///   plan's fields (status, message, grasps, frictional_grasps, recommended, ...).
+/// The plan schema this build writes as `schema_version` (docs/grasp-plan.md). A plan
+/// without the field is of schema 1 (those written before it was added).
+inline constexpr int kPlanSchemaVersion = 1;
+
+/// Checks a plan document as every reader of a plan needs it (grasp-sim, grasp-report,
+/// Python's plan_from_json): every field a tool or the Python layer reads is present and of
+/// its type, numbers finite, sizes consistent (contacts, fingertip_centers, normal_forces,
+/// 6×6 Hessians), ranks 1, 2, … in each list, `recommended` entries that point into their
+/// lists, a URDF hand's posture on every grasp with the same joints in every joint map, and a
+/// `schema_version` this build reads. Fields no reader uses are not checked. Implemented in
+/// plan_read.cc.
+/// @throws std::invalid_argument naming `source` and the field's path
+///   ("plan.json: grasps[2].frictional.hessian[5]: expected an array of 6 numbers, got null").
+void ValidatePlanJson(const nlohmann::json& plan, const std::string& source);
+
+/// A plan JSON document (grasp-plan's) from its text, checked by ValidatePlanJson().
+/// @throws std::invalid_argument naming `source` when the text is not JSON or not a valid plan.
 nlohmann::json ParsePlanJson(const std::string& text, const std::string& source);
 
 /// One row per grasp, with a header line.

@@ -3,7 +3,7 @@
 # runs each for FUZZ_SECONDS (default 60) on a copy of its seed corpus (tests/fuzz/corpus/).
 # Any finding (crash, sanitizer report, leak, timeout, a NaN in an output) fails the run;
 # the input that caused it is kept in build-fuzz/findings/. docs/bad-inputs.md has figures.
-# Usage: scripts/fuzz.sh [--long] [TARGET ...]   (default: all four)
+# Usage: scripts/fuzz.sh [--long] [TARGET ...]   (default: all five)
 #   --long: a campaign: each target in turn (one core each, so other work can go on) for
 #   FUZZ_SECONDS (default 1800), on a corpus kept between campaigns in
 #   build-fuzz/corpus-long/TARGET (started from the seed corpus); each target's figures are
@@ -16,7 +16,7 @@ if [ "${1:-}" = "--long" ]; then long=1; shift; fi
 scripts/install-deps.sh --fuzz
 if [ $long -eq 1 ]; then seconds=${FUZZ_SECONDS:-1800}; else seconds=${FUZZ_SECONDS:-60}; fi
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(fuzz_grasp_json fuzz_hand_json fuzz_mesh_import fuzz_urdf_hand)
+[ ${#targets[@]} -eq 0 ] && targets=(fuzz_grasp_json fuzz_hand_json fuzz_mesh_import fuzz_plan_json fuzz_urdf_hand)
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
@@ -37,9 +37,11 @@ run_target() {  # run_target TARGET: exit status of the fuzzer, log in build-fuz
   fi
   cp -r "tests/fuzz/corpus/${target#fuzz_}/." "$work/"
   # -timeout: an input taking over 10 s is a hang; -max_len: meshes up to 16 KB, a hand
-  # file and its URDF up to 32 KB (the Allegro hand's are 21 KB).
+  # file and its URDF up to 32 KB (the Allegro hand's are 21 KB), a plan up to 64 KB (the
+  # seeds, one or two grasps per list, are 9-40 KB).
   local status=0 max_len=16384
   [ "$target" = fuzz_urdf_hand ] && max_len=32768
+  [ "$target" = fuzz_plan_json ] && max_len=65536
   "build-fuzz/tests/fuzz/$target" "$work" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -max_len="$max_len" -print_final_stats=1 -artifact_prefix="build-fuzz/findings/$target-" \
     >"build-fuzz/$target.log" 2>&1 || status=$?

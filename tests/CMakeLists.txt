@@ -21,6 +21,8 @@ grasp_add_test(contact_test stability/contact_test.cc)
 grasp_add_test(grasp_quality_test stability/grasp_quality_test.cc)
 grasp_add_test(grasp_json_test apps/grasp_json_test.cc)
 target_compile_definitions(grasp_json_test PRIVATE GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+grasp_add_test(plan_read_test apps/plan_read_test.cc)
+target_compile_definitions(plan_read_test PRIVATE GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 grasp_add_test(bench_table_test apps/bench_table_test.cc)
 grasp_add_test(process_heap_test apps/process_heap_test.cc)
 target_link_libraries(process_heap_test PRIVATE grasp_process_heap)
@@ -123,7 +125,7 @@ target_link_libraries(subdivide-mesh PRIVATE grasp::geometry)
 
 # The fuzz targets' seed corpora and past findings, replayed without libFuzzer (any
 # compiler): an input that once crashed stays a test (scripts/fuzz.sh runs the fuzzers).
-foreach(target grasp_json hand_json mesh_import urdf_hand)
+foreach(target grasp_json hand_json mesh_import plan_json urdf_hand)
   add_executable(fuzz_${target}_replay fuzz/fuzz_${target}.cc fuzz/replay_main.cc)
   target_link_libraries(fuzz_${target}_replay PRIVATE grasp::tools grasp_assimp_assert)
   add_test(NAME fuzz_${target}_corpus COMMAND fuzz_${target}_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})

@@ -133,7 +133,10 @@ class Grasp:
         self.forces = _rows(contacts, "force")
         self.principal_directions = _rows(contacts, "principal_direction")
         self.curvatures = _rows(contacts, "curvatures")
-        self.fingertip_curvatures = _rows(contacts, "fingertip_curvature")
+        # κ_f, or 1/r where a contact gives its fingertip_radius (the grasp-file schema allows both).
+        self.fingertip_curvatures = np.array(
+            [c["fingertip_curvature"] if "fingertip_curvature" in c else 1.0 / c["fingertip_radius"] for c in contacts],
+            dtype=np.float64)
         # The seed's three springs (n, 3) when every contact has them (None when a hand's
         # servos give coupled matrices), and the (n, 3, 3) matrices in any case.
         self.stiffness = _rows(contacts, "stiffness") if all("stiffness" in c for c in contacts) else None
@@ -180,8 +183,9 @@ class Grasp:
         return np.asarray(X_WO, dtype=np.float64) @ self.hand_pose
 
     def __repr__(self):
-        return "<Grasp %s #%d %s, %s, ranking value %.6g N/m>" % (
-            self.list, self.rank, self.family, self.ranked_verdict, self.ranking_value)
+        value = "none" if self.ranking_value is None else "%.6g N/m" % self.ranking_value
+        return "<Grasp %s #%d %s, %s, ranking value %s>" % (
+            self.list, self.rank, self.family, self.ranked_verdict, value)
 
 
 class Plan:
@@ -199,6 +203,8 @@ class Plan:
     """
 
     def __init__(self, document):
+        # The document was validated when it was read (ParsePlanJson in C++): every field
+        # read here is present, of its type and consistent, so reading it cannot fail.
         self._document = document
         self.data = document.to_dict()
         d = self.data

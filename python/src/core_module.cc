@@ -230,7 +230,8 @@ Document Plan(const py::object& target, const HandModel& hand_in, const grasp::p
                    : grasp::planner::PlanGrasps(mesh->loaded.mesh, hand, request);
   }
   const grasp::io::PlannedMeshInfo info{mesh->file, mesh->units_scale,
-                                        static_cast<long>(mesh->loaded.mesh.num_faces())};
+                                        static_cast<long>(mesh->loaded.mesh.num_faces()),
+                                        mesh->loaded.report.warnings};
   return Document{grasp::io::PlanToJson(result, info, hand, request)};
 }
 

@@ -342,6 +342,17 @@ if [ "$(run "$src/../shared/meshes/ref_spot.obj" --top 1 --candidates 200)" -ne 
 else
   fail "large object: $(cat "$tmp/err")"
 fi
+# The mesh's warnings are in the JSON too (mesh.warnings), the loader's and the validation's,
+# each as on stderr.
+if [ "$(run "$src/../shared/meshes/ref_spot.obj" --top 1 --candidates 200 -o "$tmp/spot.json")" -ne 2 ] \
+   && jq -e '.mesh.warnings | any(test("--units or --scale"))' "$tmp/spot.json" >/dev/null \
+   && [ "$(run "$src/../shared/meshes/ref_stanford_bunny.obj" --top 1 --candidates 500 -o "$tmp/bunny.json")" -ne 2 ] \
+   && [ "$(jq '.mesh.warnings | length' "$tmp/bunny.json")" -gt 0 ] \
+   && jq -r '.mesh.warnings[]' "$tmp/bunny.json" | while read -r w; do grep -qF -- "$w" "$tmp/err" || exit 1; done; then
+  ok
+else
+  fail "mesh.warnings: $(jq -c .mesh.warnings "$tmp/spot.json" "$tmp/bunny.json" 2>&1)"
+fi
 # An open mesh's reference point is called what it is.
 if [ "$(run "$src/../shared/meshes/ref_stanford_bunny.obj" --top 1 --candidates 500)" -ne 2 ] \
    && grep -q "reference point (surface centroid" "$tmp/out" && ! grep -q "volume centroid" "$tmp/out"; then

@@ -3,11 +3,12 @@
 # They link only the readers they fuzz (not the whole grasp_io with the tools' plumbing),
 # which keeps this instrumented build short in CI.
 add_library(grasp_fuzz_readers STATIC ${PROJECT_SOURCE_DIR}/apps/grasp_json.cc ${PROJECT_SOURCE_DIR}/apps/plan_json.cc
+                                      ${PROJECT_SOURCE_DIR}/apps/plan_read.cc
                                       ${PROJECT_SOURCE_DIR}/apps/isolated_import.cc)
 target_include_directories(grasp_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(grasp_fuzz_readers PUBLIC grasp::planner grasp::stability grasp::geometry
                       nlohmann_json::nlohmann_json)
-foreach(target fuzz_grasp_json fuzz_hand_json fuzz_mesh_import fuzz_urdf_hand)
+foreach(target fuzz_grasp_json fuzz_hand_json fuzz_mesh_import fuzz_plan_json fuzz_urdf_hand)
   add_executable(${target} ${target}.cc ${PROJECT_SOURCE_DIR}/apps/assimp_assert.cc)
   target_link_libraries(${target} PRIVATE grasp_fuzz_readers)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)

@@ -323,7 +323,13 @@ void CheckGrasps(const std::string& name, const HandModel& hand, const GraspPlan
     }
     return X;
   };
-  const nlohmann::json plan = io::PlanToJson(result, {"mesh", 1.0, mesh.num_faces()}, hand, {});
+  const nlohmann::json plan = io::PlanToJson(result, {"mesh", 1.0, mesh.num_faces(), {}}, hand, {});
+  // What the writer writes, every reader of a plan reads (the validation they all call).
+  try {
+    io::ValidatePlanJson(plan, name);
+  } catch (const std::invalid_argument& e) {
+    ADD_FAILURE() << "the plan as written is refused by its reader: " << e.what();
+  }
   const test::SampledHand samples(a, 0.0005);
   const test::SignedDistance signed_distance(mesh);
   int checked = 0;
@@ -472,7 +478,7 @@ TEST(UrdfHandTest, OutputIsTheSameForOneAndTwoThreads) {
   for (const char* name : {"allegro_right", "franka_hand"}) {
     const HandModel hand = LoadHand(name);
     auto plan = [&](int threads) {
-      nlohmann::json j = io::PlanToJson(PlanGrasps(mesh, hand, SmallRequest(threads)), {"m", 1.0, 0}, hand, {});
+      nlohmann::json j = io::PlanToJson(PlanGrasps(mesh, hand, SmallRequest(threads)), {"m", 1.0, 0, {}}, hand, {});
       j["stats"].erase("seconds");
       return j;
     };

@@ -19,7 +19,7 @@ int main() {
     std::cerr << "consumer: " << result.message << "\n";
     return 1;
   }
-  const nlohmann::json plan = grasp::io::PlanToJson(result, {"box", 1.0, 12}, hand, request);
+  const nlohmann::json plan = grasp::io::PlanToJson(result, {"box", 1.0, 12, {}}, hand, request);
   std::cout << result.grasps.size() << " grasps, best ranking value " << result.grasps.front().ranking_value
             << " N/m; JSON status " << plan["status"] << "\n";
   return result.grasps.front().ranking_value > 0 && plan["status"] == "success" ? 0 : 1;
