@@ -135,8 +135,8 @@ int main(int argc, char** argv) {
                  "write the self-contained HTML report of the plan (open it in a browser; docs/report.md)");
   std::string object_pose_path;
   app.add_option("--object-pose", object_pose_path,
-                 "the object's pose in the world, a JSON file {\"rotation\": 3x3 row-major, \"translation\": [x, y, z]} "
-                 "(m): each hand grasp also gets its poses in the world frame");
+                 "the object's pose in the world, a JSON file {\"rotation\": 9 numbers row-major or 3 rows of 3, "
+                 "\"translation\": [x, y, z]} (m): each hand grasp also gets its poses in the world frame");
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
   app.footer("Exit codes: 0 a stable grasp found (status success); 3 none found, none stable, or the time "
              "limit (status no_grasp, no_stable_grasp, time_limit; stderr and the output say why, and any grasps "

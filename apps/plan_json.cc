@@ -263,9 +263,14 @@ Eigen::Isometry3d ParsePoseJson(const std::string& text, const std::string& sour
   if (!j.is_object()) Fail(source, "", "expected a JSON object with rotation and translation, got " + TypeName(j));
   CheckKeys(j, {"rotation", "translation", "comment"}, source, "");
   const json& r = Require(j, "rotation", source, "");
-  if (!r.is_array() || r.size() != 9) Fail(source, "rotation", "expected 9 numbers (3×3, row-major)");
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  for (int k = 0; k < 9; ++k) X.linear()(k / 3, k % 3) = ReadNumber(r[k], source, "rotation[" + std::to_string(k) + "]");
+  if (r.is_array() && r.size() == 3 && r[0].is_array()) {  // 3 rows of 3
+    X.linear() = ReadMatrix3(r, source, "rotation");
+  } else {
+    if (!r.is_array() || r.size() != 9)
+      Fail(source, "rotation", "expected 9 numbers (row-major) or 3 rows of 3 numbers");
+    for (int k = 0; k < 9; ++k) X.linear()(k / 3, k % 3) = ReadNumber(r[k], source, "rotation[" + std::to_string(k) + "]");
+  }
   X.translation() = ReadVector<3>(Require(j, "translation", source, ""), source, "translation");
   const double orthonormal = (X.linear() * X.linear().transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (orthonormal > 1e-6 || std::abs(X.linear().determinant() - 1) > 1e-6)

@@ -23,10 +23,11 @@ planner::HandModel ParseHandJson(const std::string& text, const std::string& sou
 
 nlohmann::json HandToJson(const planner::HandModel& hand);
 
-/// {"rotation": 3×3 row-major, "translation": [x, y, z]}.
+/// {"rotation": 9 numbers, the 3×3 matrix row-major, "translation": [x, y, z]}.
 nlohmann::json PoseToJson(const Eigen::Isometry3d& X);
 
-/// Reads a pose file {"rotation": 3×3 row-major (9 numbers), "translation": [x, y, z] (m)}.
+/// Reads a pose file {"rotation": 9 numbers row-major, or 3 rows of 3 numbers;
+/// "translation": [x, y, z] (m)}.
 /// @throws std::invalid_argument naming the file and field, also for a rotation that is not
 ///   orthonormal with determinant 1 (within 1e-6).
 Eigen::Isometry3d ParsePoseJson(const std::string& text, const std::string& source);

@@ -1,6 +1,7 @@
 #include "apps/plan_options.h"
 
 #include <algorithm>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -13,7 +14,8 @@ void AddPlanOptions(CLI::App& app, PlanOptions& o) {
   app.add_option("--hand", o.hand_path, "hand file (JSON, docs/grasp-plan.md); flags below override it");
   app.add_option("--fingers", o.fingers, "number of fingers, 2 to 5 (default 3)");
   app.add_option("--tip-radius", o.tip_radius, "fingertip sphere radius, m (default 0.01)");
-  app.add_option("--stiffness", o.stiffness, "contact springs k_n [k_1 k_2], N/m (default 1000 1000 1000)")
+  app.add_option("--stiffness", o.stiffness,
+                 "contact springs, N/m: k_n k_1 k_2, or one value for all three (default 1000 1000 1000)")
       ->expected(1, 3);
   app.add_option("--force", o.force, "grip force: the mean normal force, N (default 5)");
   app.add_option("--link-radius", o.link_radius, "finger link capsule radius, m (default 0.7 x the tip radius)");
@@ -77,9 +79,13 @@ planner::HandModel MakeHand(const PlanOptions& o) {
   }
   if (o.fingers) hand.fingers = *o.fingers;
   if (o.tip_radius) hand.tip_radius = *o.tip_radius;
-  if (!o.stiffness.empty()) {
-    hand.stiffness.setConstant(o.stiffness[0]);
-    for (std::size_t i = 1; i < o.stiffness.size(); ++i) hand.stiffness[static_cast<Eigen::Index>(i)] = o.stiffness[i];
+  if (o.stiffness.size() == 1) hand.stiffness.setConstant(o.stiffness[0]);
+  if (o.stiffness.size() == 3) hand.stiffness = Eigen::Vector3d(o.stiffness[0], o.stiffness[1], o.stiffness[2]);
+  if (o.stiffness.size() == 2) {  // CLI11 takes 1 to 3; two would leave k_2 to a guess
+    std::ostringstream given;
+    given << o.stiffness[0] << " " << o.stiffness[1];
+    throw std::invalid_argument("--stiffness " + given.str() +
+                                ": give k_n k_1 k_2 (3 values) or one value for all three, not 2");
   }
   if (o.force) hand.grip_force = *o.force;
   if (o.link_radius) hand.link_radius = *o.link_radius;

@@ -166,10 +166,12 @@ else
   fail "export scene, unsupported extension"
 fi
 
-# The bundled example hand: a table at z = 0 keeps every fingertip and link above it.
+# The bundled example hand: its table (3.5 mm below z = 0) keeps every fingertip above it,
+# and does not cut the bundled mesh (no vertex below it).
 if [ "$(run "$mesh" --hand "$src/examples/hands/three_finger.json" --top 3 --candidates 2000 -o "$tmp/t.json")" -eq 0 ] \
-   && jq -e '.hand.table.offset == 0 and .stats.sites_rejected.below_table > 0
-             and ([.grasps[].fingertip_centers[][2]] | min) >= 0.01 - 1e-9' "$tmp/t.json" >/dev/null; then
+   && jq -e '.hand.table.offset == -0.0035 and .hand.friction == 0.5
+             and ([.grasps[].fingertip_centers[][2]] | min) >= -0.0035 + 0.01 - 1e-9' "$tmp/t.json" >/dev/null \
+   && awk -v z="$(jq .hand.table.offset "$tmp/t.json")" '$1 == "v" && $4 < z {n++} END {exit n > 0}' "$mesh"; then
   ok
 else
   fail "example hand with a table: $(cat "$tmp/err")"
@@ -184,6 +186,7 @@ for c in "$tmp/absent.obj|absent.obj" \
          "$tmp/garbage.obj|garbage.obj" \
          "$mesh --fingers 7|hand.fingers = 7" \
          "$mesh --tip-radius -0.01|hand.tip_radius" \
+         "$mesh --stiffness 1000 500|give k_n k_1 k_2 (3 values) or one value for all three, not 2" \
          "$mesh --friction -1|hand.friction" \
          "$mesh --top 0|request.top_k = 0" \
          "$mesh --robust-samples -2|request.robustness.samples = -2" \
@@ -393,6 +396,15 @@ if [ "$(run "$mesh" --hand "$src/hands/franka_hand/hand.json" --fingers 3 -o "$t
   ok
 else
   fail "--fingers with a URDF hand: $(cat "$tmp/err")"
+fi
+# --object-pose takes the rotation as 9 numbers or as 3 rows of 3: the same plan.
+printf '{"rotation": [[0,-1,0], [1,0,0], [0,0,1]], "translation": [0.5, 0, 0.8]}' >"$tmp/rows.json"
+if [ "$(run "$mesh" --hand "$src/hands/barrett_bh282/hand.json" --top 2 --candidates 3000 -o "$tmp/rows-plan.json" \
+        --object-pose "$tmp/rows.json")" -ne 2 ] \
+   && diff <(jq -S 'del(..|.seconds?)' "$tmp/hand.json") <(jq -S 'del(..|.seconds?)' "$tmp/rows-plan.json") >/dev/null; then
+  ok
+else
+  fail "--object-pose with 3 rows of 3: $(cat "$tmp/err")"
 fi
 printf '{"rotation": [1,0,0, 0,1,0, 0,0,2], "translation": [0, 0, 0]}' >"$tmp/badpose.json"
 if [ "$(run "$mesh" --hand "$src/hands/franka_hand/hand.json" --object-pose "$tmp/badpose.json" -o "$tmp/x.json")" -eq 2 ] \
