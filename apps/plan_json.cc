@@ -1,5 +1,6 @@
 #include "apps/plan_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -438,24 +439,43 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
 std::string PlanToCsv(const planner::GraspPlanResult& result) {
   std::ostringstream out;
   out << std::setprecision(10);
-  out << "rank,family,ranking_value,verdict,frictional_ranking_value,grip_force,optimal_grip_force,fingers";
-  const int fingers = result.grasps.empty() ? 0 : static_cast<int>(result.grasps.front().contacts.size());
-  for (int k = 0; k < fingers; ++k)
+  out << "list,rank,family,ranking_value,verdict,frictionless_ranking_value,frictional_ranking_value,"
+         "ferrari_canny_epsilon,grip_force,optimal_grip_force,recommended,fingers";
+  std::size_t fingers = 0;
+  for (const auto* list : {&result.grasps, &result.frictional_grasps})
+    for (const planner::PlannedGrasp& g : *list) fingers = std::max(fingers, g.contacts.size());
+  for (std::size_t k = 0; k < fingers; ++k)
     out << ",x" << k << ",y" << k << ",z" << k << ",nx" << k << ",ny" << k << ",nz" << k << ",f" << k;
   out << "\n";
-  for (std::size_t i = 0; i < result.grasps.size(); ++i) {
-    const planner::PlannedGrasp& g = result.grasps[i];
-    const stability::GraspAnalysis& a = g.analysis;
-    auto num = [](double x) { return std::isfinite(x) ? std::to_string(x) : std::string(); };
-    std::ostringstream optimal;
-    if (a.frictionless.grip.optimal_scale) optimal << std::setprecision(10) << a.frictionless.GripForceAt(*a.frictionless.grip.optimal_scale);
-    out << i + 1 << "," << planner::ToString(g.family) << "," << num(g.ranking_value) << ",\""
-        << stability::ToString(a.verdict) << "\"," << num(a.frictional.ranking_value) << "," << a.grip_force << ","
-        << optimal.str() << "," << g.contacts.size();
-    for (const stability::Contact& c : g.contacts)
-      out << "," << c.p_OC.x() << "," << c.p_OC.y() << "," << c.p_OC.z() << "," << c.nhat_C.x() << ","
-          << c.nhat_C.y() << "," << c.nhat_C.z() << "," << stability::NormalForce(c);
-    out << "\n";
+  auto num = [](double x) {  // empty for none (a slipping contact, an undefined model)
+    std::ostringstream o;
+    if (std::isfinite(x)) o << std::setprecision(10) << x;
+    return o.str();
+  };
+  for (const planner::GraspList which : {planner::GraspList::kFrictionless, planner::GraspList::kFrictional}) {
+    const bool frictional = which == planner::GraspList::kFrictional;
+    const std::vector<planner::PlannedGrasp>& list = frictional ? result.frictional_grasps : result.grasps;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const planner::PlannedGrasp& g = list[i];
+      const stability::GraspAnalysis& a = g.analysis;
+      const stability::ModelAnalysis& ranked = frictional ? a.frictional : a.frictionless;
+      std::string optimal;
+      if (ranked.grip.optimal_scale) optimal = num(ranked.GripForceAt(*ranked.grip.optimal_scale));
+      std::string recommended;  // 1-based place in the recommended order, empty if not in it
+      for (std::size_t r = 0; r < result.recommended.size(); ++r)
+        if (result.recommended[r] == planner::GraspReference{which, static_cast<int>(i)}) recommended = std::to_string(r + 1);
+      out << planner::ToString(which) << "," << i + 1 << "," << planner::ToString(g.family) << ","
+          << num(g.ranking_value) << ",\"" << stability::ToString(a.verdict) << "\","
+          << (a.frictionless.defined ? num(a.frictionless.ranking_value) : std::string()) << ","
+          << (a.frictional.defined ? num(a.frictional.ranking_value) : std::string()) << ","
+          << (g.ferrari_canny ? num(*g.ferrari_canny) : std::string()) << "," << num(a.grip_force) << ","
+          << optimal << "," << recommended << "," << g.contacts.size();
+      for (const stability::Contact& c : g.contacts)
+        out << "," << c.p_OC.x() << "," << c.p_OC.y() << "," << c.p_OC.z() << "," << c.nhat_C.x() << ","
+            << c.nhat_C.y() << "," << c.nhat_C.z() << "," << stability::NormalForce(c);
+      for (std::size_t k = g.contacts.size(); k < fingers; ++k) out << ",,,,,,,";
+      out << "\n";
+    }
   }
   return out.str();
 }
@@ -513,7 +533,7 @@ std::string FormatPlanTable(const planner::GraspPlanResult& result, int rows) {
       << " frictionless-stable)\n";
   out << "recommended order (stable grasps; frictionless-stable first, then stable with friction):";
   if (result.recommended.empty()) out << " none";
-  for (std::size_t i = 0; i < result.recommended.size() && static_cast<int>(i) < rows; ++i) {
+  for (std::size_t i = 0; i < result.recommended.size(); ++i) {  // all of it, as in the JSON
     const planner::GraspReference& r = result.recommended[i];
     out << (i ? ", " : " ") << (r.list == planner::GraspList::kFrictional ? "frictional #" : "#") << r.index + 1;
   }

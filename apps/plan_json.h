@@ -82,7 +82,8 @@ nlohmann::json ParsePlanJson(const std::string& text, const std::string& source)
 /// One row per grasp, with a header line.
 std::string PlanToCsv(const planner::GraspPlanResult& result);
 
-/// The ranked table of the top grasps and a line of stats, for stdout.
+/// The ranked table of the top `rows` grasps of each list, the whole recommended order, and
+/// lines of stats, for stdout (docs/grasp-plan.md, "Output").
 std::string FormatPlanTable(const planner::GraspPlanResult& result, int rows);
 
 }  // namespace grasp::io

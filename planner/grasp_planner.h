@@ -69,8 +69,8 @@ struct GraspPlanRequest {
   /// caller whose limit covers work before planning (loading the mesh) passes its own end.
   /// This is the one deadline; time_limit only sets it when it is not given.
   std::optional<std::chrono::steady_clock::time_point> deadline;
-  /// Spacing of the contact sites (m); 0 chooses sqrt(area / target_sites), at least half
-  /// the fingertip radius.
+  /// Spacing of the contact sites (m); 0 chooses sqrt(area / target_sites), at least a
+  /// quarter of the fingertip radius.
   double site_spacing{0};
   int target_sites{1500};
   /// How far a frictionless contact's normal may be turned from the fitted surface normal

@@ -11,9 +11,11 @@ BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo scripts/build.sh \
   -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DGRASP_BUILD_BENCHMARKS=OFF -DGRASP_PYTHON=OFF -DGRASP_WERROR=ON
+# doc_examples runs the docs' commands on the tools, as scripts/test.sh already does; it tests
+# the docs, not the code, so it is left out here.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS="suppressions=$(pwd)/tests/lsan.supp" \
-  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E 'install_consumer|report_browser|robotiq_3f|slurm_cluster|OutputIsTheSameForOneAndTwoThreads|TheFirstGraspsDoNotDependOnTopK|FiguresDependOnNeitherThreadsNorTopK|RollingMatchesIntegratedPureRolling'
+  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E 'install_consumer|report_browser|doc_examples|robotiq_3f|slurm_cluster|OutputIsTheSameForOneAndTwoThreads|TheFirstGraspsDoNotDependOnTopK|FiguresDependOnNeitherThreadsNorTopK|RollingMatchesIntegratedPureRolling'
 # Left out, all covered by the Release run of scripts/test.sh:
 # - install_consumer links an uninstrumented consumer against these instrumented libraries;
 # - report_browser is a browser's test of the page (grasp_plan_cli writes a report under

@@ -149,3 +149,19 @@ target_link_libraries(grasp_trial_test PRIVATE grasp::trial)
 add_test(NAME grasp_sim_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/grasp_sim_cli_test.sh
                  $<TARGET_FILE:grasp-plan> $<TARGET_FILE:grasp-sim> ${PROJECT_SOURCE_DIR}/../shared/meshes)
+
+# The examples the docs show, run as written (tests/docs/run_doc_examples.py): a marked
+# block's commands must succeed and print what the doc quotes. The order matters: the
+# README's plan.json is read by docs/grasp-plan.md's example.
+if(Python3_EXECUTABLE)
+  set(GRASP_DOC_PYTHON ${Python3_EXECUTABLE})  # Debian's, with numpy, for the Python examples
+else()
+  find_program(GRASP_DOC_PYTHON NAMES python3 REQUIRED)
+endif()
+add_test(NAME doc_examples
+         COMMAND ${GRASP_DOC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doc_examples.py
+                 --source ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/grasp-plan.md
+                 ${PROJECT_SOURCE_DIR}/docs/python.md ${PROJECT_SOURCE_DIR}/docs/report.md
+                 ${PROJECT_SOURCE_DIR}/hands/README.md)
+set_tests_properties(doc_examples PROPERTIES TIMEOUT 300)

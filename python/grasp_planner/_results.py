@@ -117,7 +117,8 @@ class Grasp:
         frictionless, frictional: ModelAnalysis; force_range: the ranked model's range.
         reference_point: (3,); characteristic_length: L (m).
         URDF hands: hand_pose, pregrasp_hand_pose (4, 4) palm link in O; joint_positions,
-        pregrasp_joint_positions, joint_torques: {joint name: value}; finger_links: list.
+        pregrasp_joint_positions, joint_torques: {joint name: value}; finger_links,
+        finger_names: lists, the tip link and the hand file's finger at each contact.
         Otherwise those are None.
         data: the plan document's object for this grasp.
     """
@@ -164,6 +165,7 @@ class Grasp:
         self.pregrasp_joint_positions = data.get("pregrasp_joint_positions")
         self.joint_torques = data.get("joint_torques")
         self.finger_links = data.get("finger_links")
+        self.finger_names = data.get("finger_names")
 
     def grasp_file(self):
         """The grasp in the grasp-file schema (docs/grasp-format.md), as a dict:

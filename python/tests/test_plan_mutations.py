@@ -55,6 +55,7 @@ def use(plan):
         if g.hand_pose is not None:
             assert g.world_pose(np.eye(4)).shape == (4, 4)
             assert set(g.joint_positions) == set(g.pregrasp_joint_positions)
+            assert len(g.finger_names) == len(g.finger_links) == len(g.contact_positions)
     for g in plan.recommended:
         assert g in (plan.grasps if g.list == "grasps" else plan.frictional_grasps)
 

@@ -67,12 +67,24 @@ run "$mesh" --fingers 4 --top 5 --candidates 2000 --friction 0.5 --threads 2 -o 
 if [ -s "$tmp/t1.json" ] && jq -e "(.grasps | length) == 5 and (.frictional_grasps | length) == 5" "$tmp/t1.json" >/dev/null && cmp -s <(strip "$tmp/t1.json") <(strip "$tmp/t2.json") \
    && cmp -s <(strip "$tmp/t2.json") <(strip "$tmp/t3.json"); then ok; else fail "determinism"; fi
 
-# CSV: a header and one row per grasp.
+# CSV: a header and one row per grasp of both lists, with ε and the place in the
+# recommended order as the JSON of the same plan has them.
 if [ "$(run "$mesh" --top 3 --candidates 2000 --format csv -o "$tmp/plan.csv")" -eq 0 ] \
-   && [ "$(wc -l <"$tmp/plan.csv")" -eq 4 ] && head -1 "$tmp/plan.csv" | grep -q "^rank,family,ranking_value"; then
+   && [ "$(wc -l <"$tmp/plan.csv")" -eq 4 ] && head -1 "$tmp/plan.csv" | grep -q "^list,rank,family,ranking_value"; then
   ok
 else
   fail "csv"
+fi
+if [ "$(run "$mesh" --top 3 --candidates 2000 --friction 0.5 --format csv -o "$tmp/fplan.csv")" -eq 0 ] \
+   && [ "$(run "$mesh" --top 3 --candidates 2000 --friction 0.5 -o "$tmp/fplan.json")" -eq 0 ] \
+   && [ "$(wc -l <"$tmp/fplan.csv")" -eq $((1 + $(jq '(.grasps | length) + (.frictional_grasps | length)' "$tmp/fplan.json"))) ] \
+   && diff <(tail -n +2 "$tmp/fplan.csv" | awk -F, '$11 != "" {print $11, $1, $2}' | sort -n) \
+           <(jq -r '.recommended | to_entries[] | "\(.key + 1) \(.value.list) \(.value.rank)"' "$tmp/fplan.json") >/dev/null \
+   && diff <(tail -n +2 "$tmp/fplan.csv" | awk -F, '{printf "%.6g\n", $8}') \
+           <(jq -r '(.grasps + .frictional_grasps)[] | .ferrari_canny_epsilon' "$tmp/fplan.json" | awk '{printf "%.6g\n", $1}') >/dev/null; then
+  ok
+else
+  fail "csv with friction: $(head -3 "$tmp/fplan.csv" | cut -c1-200)"
 fi
 
 # A hand file, overridden by a flag.
@@ -291,6 +303,16 @@ if [ "$(run "$mesh" --fingers 2 --top 3 -o "$tmp/two.json")" -eq 3 ] && grep -q 
   ok
 else
   fail "two frictionless fingers: $(cat "$tmp/err")"
+fi
+# The table's recommended order is the JSON's, all of it (not cut at --top): with friction
+# it names both lists.
+if [ "$(run "$mesh" --friction 0.5 --top 3 --candidates 2000 -o "$tmp/rec.json")" -ne 2 ] \
+   && [ "$(grep '^recommended order' "$tmp/out" | tr ',' '\n' | grep -c '#')" -eq "$(jq '.recommended | length' "$tmp/rec.json")" ] \
+   && [ "$(jq '.recommended | length' "$tmp/rec.json")" -gt 3 ] \
+   && grep '^recommended order' "$tmp/out" | grep -q "frictional #1"; then
+  ok
+else
+  fail "recommended order in the table: $(grep '^recommended' "$tmp/out"), $(jq -c .recommended "$tmp/rec.json")"
 fi
 # The recommended order names stable grasps; approach directions point into the object.
 if jq -e '(.recommended | length) > 0 and .recommended[0] == {"list": "grasps", "rank": 1}
