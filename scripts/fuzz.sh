@@ -38,7 +38,7 @@ run_target() {  # run_target TARGET: exit status of the fuzzer, log in build-fuz
   cp -r "tests/fuzz/corpus/${target#fuzz_}/." "$work/"
   # -timeout: an input taking over 10 s is a hang; -max_len: meshes up to 16 KB, a hand
   # file and its URDF up to 32 KB (the Allegro hand's are 21 KB), a plan up to 64 KB (the
-  # seeds, one or two grasps per list, are 9-40 KB).
+  # seeds, one or two grasps per list, are 9-29 KB).
   local status=0 max_len=16384
   [ "$target" = fuzz_urdf_hand ] && max_len=32768
   [ "$target" = fuzz_plan_json ] && max_len=65536
