@@ -4,6 +4,7 @@
 /// ("hand.json: tip_radius: expected a number, got string").
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -48,6 +49,13 @@ inline Eigen::Matrix3d ReadMatrix3(const json& j, const std::string& source, con
   Eigen::Matrix3d m;
   for (int r = 0; r < 3; ++r) m.row(r) = ReadVector<3>(j[r], source, path + "[" + std::to_string(r) + "]").transpose();
   return m;
+}
+
+/// Refuses a matrix that is not a rotation: orthonormal with determinant 1, within 1e-6.
+inline void CheckRotation(const Eigen::Matrix3d& R, const std::string& source, const std::string& path) {
+  const double orthonormal = (R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(orthonormal <= 1e-6) || !(std::abs(R.determinant() - 1) <= 1e-6))
+    Fail(source, path, "is not a rotation (orthonormal, determinant 1, within 1e-6)");
 }
 
 inline void CheckKeys(const json& object, const std::set<std::string>& allowed, const std::string& source,

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 #include "apps/grasp_json.h"
@@ -273,19 +274,18 @@ Eigen::Isometry3d ParsePoseJson(const std::string& text, const std::string& sour
     for (int k = 0; k < 9; ++k) X.linear()(k / 3, k % 3) = ReadNumber(r[k], source, "rotation[" + std::to_string(k) + "]");
   }
   X.translation() = ReadVector<3>(Require(j, "translation", source, ""), source, "translation");
-  const double orthonormal = (X.linear() * X.linear().transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (orthonormal > 1e-6 || std::abs(X.linear().determinant() - 1) > 1e-6)
-    Fail(source, "rotation", "is not a rotation (orthonormal, determinant 1, within 1e-6)");
+  CheckRotation(X.linear(), source, "rotation");
+  return X;
+}
+
+Eigen::Isometry3d PoseFromJson(const json& pose) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (int k = 0; k < 9; ++k) X.linear()(k / 3, k % 3) = pose["rotation"][k].get<double>();
+  for (int k = 0; k < 3; ++k) X.translation()[k] = pose["translation"][k].get<double>();
   return X;
 }
 
 void AddWorldPoses(const Eigen::Isometry3d& X_WO, json* plan) {
-  auto pose_of = [](const json& p) {
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    for (int k = 0; k < 9; ++k) X.linear()(k / 3, k % 3) = p["rotation"][k].get<double>();
-    for (int k = 0; k < 3; ++k) X.translation()[k] = p["translation"][k].get<double>();
-    return X;
-  };
   auto point = [&](const json& p) {
     return Vec(X_WO * Eigen::Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()));
   };
@@ -294,8 +294,8 @@ void AddWorldPoses(const Eigen::Isometry3d& X_WO, json* plan) {
     for (json& g : (*plan)[list]) {
       if (!g.contains("hand_pose")) continue;
       json world;
-      world["hand_pose"] = PoseToJson(X_WO * pose_of(g["hand_pose"]));
-      world["pregrasp_hand_pose"] = PoseToJson(X_WO * pose_of(g["pregrasp_hand_pose"]));
+      world["hand_pose"] = PoseToJson(X_WO * PoseFromJson(g["hand_pose"]));
+      world["pregrasp_hand_pose"] = PoseToJson(X_WO * PoseFromJson(g["pregrasp_hand_pose"]));
       world["fingertip_centers"] = json::array();
       for (const json& c : g["fingertip_centers"]) world["fingertip_centers"].push_back(point(c));
       world["contact_positions"] = json::array();
@@ -452,6 +452,10 @@ std::string PlanToCsv(const planner::GraspPlanResult& result) {
     if (std::isfinite(x)) o << std::setprecision(10) << x;
     return o.str();
   };
+  // Each grasp's 1-based place in the recommended order, by list and index (absent: not in it).
+  std::map<std::pair<planner::GraspList, int>, std::size_t> place;
+  for (std::size_t r = 0; r < result.recommended.size(); ++r)
+    place[{result.recommended[r].list, result.recommended[r].index}] = r + 1;
   for (const planner::GraspList which : {planner::GraspList::kFrictionless, planner::GraspList::kFrictional}) {
     const bool frictional = which == planner::GraspList::kFrictional;
     const std::vector<planner::PlannedGrasp>& list = frictional ? result.frictional_grasps : result.grasps;
@@ -461,9 +465,8 @@ std::string PlanToCsv(const planner::GraspPlanResult& result) {
       const stability::ModelAnalysis& ranked = frictional ? a.frictional : a.frictionless;
       std::string optimal;
       if (ranked.grip.optimal_scale) optimal = num(ranked.GripForceAt(*ranked.grip.optimal_scale));
-      std::string recommended;  // 1-based place in the recommended order, empty if not in it
-      for (std::size_t r = 0; r < result.recommended.size(); ++r)
-        if (result.recommended[r] == planner::GraspReference{which, static_cast<int>(i)}) recommended = std::to_string(r + 1);
+      const auto at = place.find({which, static_cast<int>(i)});
+      const std::string recommended = at == place.end() ? std::string() : std::to_string(at->second);
       out << planner::ToString(which) << "," << i + 1 << "," << planner::ToString(g.family) << ","
           << num(g.ranking_value) << ",\"" << stability::ToString(a.verdict) << "\","
           << (a.frictionless.defined ? num(a.frictionless.ranking_value) : std::string()) << ","

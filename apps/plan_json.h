@@ -32,6 +32,11 @@ nlohmann::json PoseToJson(const Eigen::Isometry3d& X);
 ///   orthonormal with determinant 1 (within 1e-6).
 Eigen::Isometry3d ParsePoseJson(const std::string& text, const std::string& source);
 
+/// A pose object of a validated plan (PoseToJson()'s form: 9 numbers row-major and 3) as an
+/// isometry. Unchecked: the plan has passed ValidatePlanJson() (ParsePlanJson()), or is the
+/// writer's own.
+Eigen::Isometry3d PoseFromJson(const nlohmann::json& pose);
+
 /// With the object at X_WO in the world: adds to the plan "object_pose" and to each grasp
 /// with a hand "world": {hand_pose, pregrasp_hand_pose, fingertip_centers, contact_positions}
 /// in the world frame.

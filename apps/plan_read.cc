@@ -3,6 +3,7 @@
 // plan_from_json / load_plan), so a plan that passes can be read by each of them without
 // a missing field, a wrong type, a non-finite number or an index past its list.
 #include <cmath>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -55,12 +56,11 @@ class PlanChecker {
     Vector(Req(plan, "reference_point", ""), "reference_point", 3);
     Positive(Req(plan, "characteristic_length", ""), "characteristic_length");
     Stats(Req(plan, "stats", ""));
-    std::set<std::string> joints;  // the joint names of the first posed grasp: every map has these
-    bool have_joints = false;
+    std::optional<std::set<std::string>> joints;  // named by the first posed grasp: every map has these
     for (const char* list : {"grasps", "frictional_grasps"}) {
       const json& grasps = Req(plan, list, "");
       Array(grasps, list);
-      for (std::size_t i = 0; i < grasps.size(); ++i) Grasp(grasps[i], Index(list, i), i, urdf, &joints, &have_joints);
+      for (std::size_t i = 0; i < grasps.size(); ++i) Grasp(grasps[i], Index(list, i), i, urdf, &joints);
     }
     const json& recommended = Req(plan, "recommended", "");
     Array(recommended, "recommended");
@@ -85,9 +85,10 @@ class PlanChecker {
   void Array(const json& j, const std::string& path) const {
     if (!j.is_array()) Fail(source_, path, "expected an array, got " + TypeName(j));
   }
-  void Array(const json& j, const std::string& path, std::size_t n) const {
+  /// An array of `n` (`of`: what its elements are, for the message).
+  void Array(const json& j, const std::string& path, std::size_t n, const std::string& of = "") const {
     if (!j.is_array() || j.size() != n)
-      Fail(source_, path, "expected an array of " + std::to_string(n) + ", got " +
+      Fail(source_, path, "expected an array of " + std::to_string(n) + of + ", got " +
                               (j.is_array() ? "an array of " + std::to_string(j.size()) : TypeName(j)));
   }
   double Number(const json& j, const std::string& path) const { return ReadNumber(j, source_, path); }
@@ -128,9 +129,7 @@ class PlanChecker {
     return s;
   }
   void Vector(const json& j, const std::string& path, std::size_t n) const {
-    if (!j.is_array() || j.size() != n)
-      Fail(source_, path, "expected an array of " + std::to_string(n) + " numbers, got " +
-                              (j.is_array() ? "an array of " + std::to_string(j.size()) : TypeName(j)));
+    Array(j, path, n, " numbers");
     for (std::size_t i = 0; i < n; ++i) Number(j[i], Index(path, i));
   }
   void VectorOrNull(const json& j, const std::string& path, std::size_t n) const {
@@ -150,11 +149,7 @@ class PlanChecker {
     const json& r = Req(j, "rotation", path);
     Vector(r, At(path, "rotation"), 9);
     Vector(Req(j, "translation", path), At(path, "translation"), 3);
-    Eigen::Matrix3d R;
-    for (int k = 0; k < 9; ++k) R(k / 3, k % 3) = r[k].get<double>();
-    const double orthonormal = (R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-    if (!(orthonormal <= 1e-6) || !(std::abs(R.determinant() - 1) <= 1e-6))
-      Fail(source_, At(path, "rotation"), "is not a rotation (orthonormal, determinant 1, within 1e-6)");
+    CheckRotation(PoseFromJson(j).linear(), source_, At(path, "rotation"));
   }
   /// A joint name → value map; with `names`, exactly those joints.
   void JointMap(const json& j, const std::string& path, const std::set<std::string>* names) const {
@@ -197,7 +192,7 @@ class PlanChecker {
       Vector(Req(h["table"], "normal", "hand.table"), "hand.table.normal", 3);
       Number(Req(h["table"], "offset", "hand.table"), "hand.table.offset");
     }
-    for (const char* key : {"urdf", "hand_file", "palm_link", "name"})
+    for (const char* key : {"urdf", "hand_file", "palm_link"})
       if (h.contains(key)) String(h[key], At("hand", key));
     return h.contains("urdf");
   }
@@ -267,8 +262,8 @@ class PlanChecker {
   }
 
   /// One grasp of a list: index `i` (its rank is i + 1).
-  void Grasp(const json& g, const std::string& path, std::size_t i, bool urdf, std::set<std::string>* joints,
-             bool* have_joints) const {
+  void Grasp(const json& g, const std::string& path, std::size_t i, bool urdf,
+             std::optional<std::set<std::string>>* joints) const {
     Object(g, path);
     Integer(Req(g, "rank", path), At(path, "rank"), static_cast<long>(i + 1), static_cast<long>(i + 1));
     String(Req(g, "family", path), At(path, "family"));
@@ -323,7 +318,7 @@ class PlanChecker {
       Vector(Req(load, "point", At(path, "external_load")), At(path, "external_load.point"), 3);
     }
     if (g.contains("friction")) NonNegative(g["friction"], At(path, "friction"));
-    Posture(g, path, n, urdf, joints, have_joints);
+    Posture(g, path, n, urdf, joints);
     if (g.contains("simulation")) {
       const json& s = g["simulation"];
       const std::string at = At(path, "simulation");
@@ -335,8 +330,8 @@ class PlanChecker {
 
   /// A URDF hand's posture of a grasp (docs/hands.md): all of it or none, with n fingers and
   /// the same joints as every other posed grasp of the plan.
-  void Posture(const json& g, const std::string& path, std::size_t n, bool urdf, std::set<std::string>* joints,
-               bool* have_joints) const {
+  void Posture(const json& g, const std::string& path, std::size_t n, bool urdf,
+               std::optional<std::set<std::string>>* joints) const {
     static const char* const kFields[] = {"hand_pose", "pregrasp_hand_pose", "joint_positions",
                                           "pregrasp_joint_positions", "joint_torques", "finger_links", "finger_names"};
     if (!g.contains("hand_pose")) {
@@ -348,16 +343,16 @@ class PlanChecker {
     }
     if (!urdf) Fail(source_, At(path, "hand_pose"), "in a plan whose hand is not a URDF hand (hand.urdf)");
     for (const char* key : {"hand_pose", "pregrasp_hand_pose"}) Pose(Req(g, key, path), At(path, key));
-    if (!*have_joints) {  // the joints named by the first posed grasp's three maps
+    if (!*joints) {  // the joints named by the first posed grasp's three maps
+      joints->emplace();
       for (const char* key : {"joint_positions", "pregrasp_joint_positions", "joint_torques"}) {
         const json& q = Req(g, key, path);
         JointMap(q, At(path, key), nullptr);
-        for (const auto& item : q.items()) joints->insert(item.key());
+        for (const auto& item : q.items()) (*joints)->insert(item.key());
       }
-      *have_joints = true;
     }
     for (const char* key : {"joint_positions", "pregrasp_joint_positions", "joint_torques"})
-      JointMap(Req(g, key, path), At(path, key), joints);
+      JointMap(Req(g, key, path), At(path, key), &**joints);
     for (const char* key : {"finger_links", "finger_names"}) {
       Array(Req(g, key, path), At(path, key), n);
       Strings(g[key], At(path, key));

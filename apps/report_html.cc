@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "apps/plan_json.h"
 #include "apps/report_assets.h"
 
 namespace grasp::io {
@@ -42,15 +43,6 @@ json MeshArrays(const geometry::TriangleMesh& mesh, const Eigen::Isometry3d& X =
     for (int k = 0; k < 3; ++k) indices.push_back(static_cast<std::uint32_t>(mesh.F(f, k)));
   return {{"positions", Base64(positions.data(), positions.size() * sizeof(float))},
           {"indices", Base64(indices.data(), indices.size() * sizeof(std::uint32_t))}};
-}
-
-Eigen::Isometry3d PoseFromJson(const json& j) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) X.linear()(r, c) = j.at("rotation").at(3 * r + c).get<double>();
-    X.translation()[r] = j.at("translation").at(r).get<double>();
-  }
-  return X;
 }
 
 /// Per link body of `hand` (in the order of `bodies`), its pose in O for a grasp's palm pose

@@ -14,7 +14,8 @@
 
 namespace grasp::io {
 
-/// The report of `plan` (the grasp-plan JSON, PlanToJson()) on `mesh` (m, in O, the mesh
+/// The report of `plan` (the grasp-plan JSON: PlanToJson()'s, or read by ParsePlanJson(),
+/// which validates it) on `mesh` (m, in O, the mesh
 /// the plan was made on). With `hand` (the plan's URDF hand, or null), each grasp with a
 /// `hand_pose` shows the posed hand: its link meshes are embedded once and posed per grasp
 /// by forward kinematics of the grasp's `joint_positions`.

@@ -42,7 +42,8 @@ TEST(PlanReadTest, EverySeedPlanReads) {
     EXPECT_NO_THROW(ParsePlanJson(plan.dump(), entry.path().string())) << entry.path();
     ++seeds;
   }
-  EXPECT_GE(seeds, 7);  // fingertips (with friction, with a load and robust metrics, simulated), 4 hands
+  // fingertips (with friction, with a load and robust metrics, simulated, two fingers), 4 hands
+  EXPECT_EQ(seeds, 8);
 }
 
 struct Mutation {
@@ -67,7 +68,6 @@ const Mutation kMutations[] = {
     {"fingertips_friction.json", "/grasps/0/frictionless/eigenvalues", "[1, 2, 3]", "grasps[0].frictionless.eigenvalues: expected an array of 6 numbers"},
     {"fingertips_friction.json", "/grasps/0/frictionless/force_range/stable_ranges", "{}", "grasps[0].frictionless.force_range.stable_ranges: expected an array"},
     {"fingertips_friction.json", "/grasps/0/frictionless/min_eigenvalue", "\"big\"", "grasps[0].frictionless.min_eigenvalue: expected a number, got string"},
-    {"fingertips_friction.json", "/grasps/0/ranking_value", "1e999", "not valid JSON"},
     {"fingertips_friction.json", "/grasps/0/rank", "9223372036854775808", "grasps[0].rank: expected an integer in [1, 1]"},
     {"fingertips_friction.json", "/grasps/1/rank", "1", "grasps[1].rank: expected an integer in [2, 2]"},
     {"fingertips_friction.json", "/grasps/0/verdict", "\"stable\"", "grasps[0].verdict: \"stable\" is not one of"},
@@ -118,15 +118,6 @@ TEST(PlanReadTest, MutatedPlansAreRefusedNamingTheField) {
     const json::json_pointer at(m.pointer);
     ASSERT_TRUE(plan.contains(at.parent_pointer())) << "the seed has no " << at.parent_pointer();
     if (m.value) {
-      if (std::string(m.value) == "1e999") {  // a number JSON cannot hold: edit the text
-        std::string text = plan.dump();
-        const std::string key = "\"ranking_value\":";
-        const std::size_t from = text.find(key) + key.size();
-        text.replace(from, text.find_first_of(",}", from) - from, m.value);
-        EXPECT_THAT([&] { ParsePlanJson(text, "p.json"); },
-                    ThrowsMessage<std::invalid_argument>(HasSubstr(m.message)));
-        continue;
-      }
       plan[at] = json::parse(m.value);
     } else {
       ASSERT_TRUE(plan.contains(at));
@@ -136,6 +127,16 @@ TEST(PlanReadTest, MutatedPlansAreRefusedNamingTheField) {
     }
     ExpectRefused(plan, m.message);
   }
+}
+
+// A number a double cannot hold (a plan edited by hand): the JSON parser's range, named.
+TEST(PlanReadTest, ANumberOutOfRangeIsRefused) {
+  std::string text = Seed("fingertips_friction.json").dump();
+  const std::string key = "\"ranking_value\":";
+  const std::size_t from = text.find(key) + key.size();
+  text.replace(from, text.find_first_of(",}", from) - from, "1e999");
+  EXPECT_THAT([&] { ParsePlanJson(text, "p.json"); },
+              ThrowsMessage<std::invalid_argument>(StartsWith("p.json: not valid JSON")));
 }
 
 TEST(PlanReadTest, APlanWithoutSchemaVersionIsOfTheFirstSchema) {

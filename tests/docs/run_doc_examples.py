@@ -68,7 +68,7 @@ def scratch(source, build):
     root = pathlib.Path(tempfile.mkdtemp(prefix="doc-examples-"))
     main = root / "main"
     main.mkdir()
-    for name in ("meshes", "hands", "examples", "python", "scripts", "bench"):
+    for name in ("meshes", "hands", "examples", "python"):
         (main / name).symlink_to(source / name)
     (main / "build").symlink_to(build)
     (root / "shared").symlink_to((source / ".." / "shared").resolve())
