@@ -10,7 +10,7 @@
 # file's; TOP=K plans --top K instead of 20 (issue 32's throughput is at --top 100); TABLE=1
 # plans both on a table under the mesh as it rests: a YCB scan's frame is the turntable's, z up
 # (each object was scanned standing on it), so the table is the plane z = the lowest vertex's z
-# less 1 nm (the OBJ reader rounds coordinates to float).
+# less 1 nm (so that no vertex lies on the plane itself).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-build/hand-bench}

@@ -9,6 +9,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <istream>
 #include <stdexcept>
 #include <streambuf>
@@ -32,45 +33,65 @@ Eigen::Vector3d PolygonNormal(const std::vector<Eigen::Vector3d>& p) {
   return n;
 }
 
-/// tinyobjloader reads a coordinate it cannot parse ("nan", "inf", "abc") or one that is
-/// missing as 0 without a word. Each vertex coordinate it gave as 0 is read again here, from
-/// its line; anything but a finite number is an error naming the vertex. Costs a pass over
-/// the line starts, and a parse only of the zeros.
-/// @throws std::invalid_argument naming `name` and the vertex.
-void CheckZeroCoordinates(std::string_view text, const std::vector<tinyobj::real_t>& v, const std::string& name) {
-  std::size_t vertex = 0;
-  for (std::size_t at = 0; at < text.size();) {
+/// The vertex positions of the OBJ text, as doubles correctly rounded from their decimal
+/// text (std::from_chars). tinyobjloader's parser is not used for them: it rounds to float
+/// (its default `real_t`; a 17-digit coordinate came back with a relative error up to 6e-8)
+/// and its own decimal parse is not correctly rounded either, and it reads a coordinate it
+/// cannot parse ("nan", "abc") or one that is missing as 0 without a word. Lines are split
+/// and `v` lines found as tinyobjloader does (at CR or LF; spaces and tabs), so the vertices
+/// are the ones its faces index; `expected` is its count.
+/// @throws std::invalid_argument naming `name` and the vertex for a coordinate that is
+///   missing, not a number (the whole field: "1.5abc" is not read as 1.5) or not finite.
+std::vector<Eigen::Vector3d> ReadVertexPositions(std::string_view text, std::size_t expected, double scale_to_m,
+                                                 const std::string& name) {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(expected);
+  const auto blank = [](char c) { return c == ' ' || c == '\t'; };
+  for (std::size_t at = 0; at < text.size() && points.size() < expected;) {
     const std::size_t end = std::min(text.size(), text.find_first_of("\r\n", at));  // as tinyobjloader splits lines
-    std::string_view line = text.substr(at, end - at);
+    const std::string_view line = text.substr(at, end - at);
     at = end + 1;
-    const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
     std::size_t i = 0;
     while (i < line.size() && blank(line[i])) ++i;
-    if (i + 1 >= line.size() || line[i] != 'v' || !(line[i + 1] == ' ' || line[i + 1] == '\t')) continue;
-    if (3 * vertex + 2 >= v.size()) return;  // (tinyobjloader counted no more vertices)
+    if (i + 1 >= line.size() || line[i] != 'v' || !blank(line[i + 1])) continue;
     i += 2;
+    const std::size_t vertex = points.size();
+    Eigen::Vector3d p;
     for (int k = 0; k < 3; ++k) {
       while (i < line.size() && blank(line[i])) ++i;
       std::size_t j = i;
       while (j < line.size() && !blank(line[j])) ++j;
       const std::string_view token = line.substr(i, j - i);
       i = j;
-      if (v[3 * vertex + k] != 0) continue;
-      const char* first = token.data() + (!token.empty() && token.front() == '+' ? 1 : 0);
-      const char* last = token.data() + token.size();
-      double value = 0;
-      const auto [stop, error] = std::from_chars(first, last, value);
       if (token.empty()) {
         throw std::invalid_argument(name + ": vertex " + std::to_string(vertex) + " has " + std::to_string(k) +
                                     " coordinates, not 3");
       }
-      if (error != std::errc() || stop != last || !std::isfinite(value)) {
+      const char* first = token.data() + (token.front() == '+' ? 1 : 0);
+      const char* last = token.data() + token.size();
+      double value = 0;
+      auto [stop, error] = std::from_chars(first, last, value);
+      if (error == std::errc::result_out_of_range && stop == last) {  // an underflow is 0 or subnormal
+        value = std::strtod(std::string(token).c_str(), nullptr);
+        error = std::errc();
+      }
+      if (error != std::errc() || stop != last) {
+        throw std::invalid_argument(name + ": vertex " + std::to_string(vertex) + " has a coordinate that is not a " +
+                                    "number ('" + std::string(token) + "')");
+      }
+      if (!std::isfinite(value)) {
         throw std::invalid_argument(name + ": vertex " + std::to_string(vertex) + " has a non-finite coordinate ('" +
                                     std::string(token) + "')");
       }
+      p[k] = scale_to_m * value;
     }
-    ++vertex;
+    points.push_back(p);
   }
+  if (points.size() != expected) {  // (a line split tinyobjloader's way cannot give fewer)
+    throw std::invalid_argument(name + ": cannot import: " + std::to_string(points.size()) + " vertex lines read, " +
+                                "tinyobjloader counted " + std::to_string(expected));
+  }
+  return points;
 }
 
 }  // namespace
@@ -94,14 +115,9 @@ TriangleSoup ImportObjSoup(std::string_view text, const std::string& name, doubl
   if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, nullptr, /*triangulate=*/false)) {
     throw std::invalid_argument(name + ": cannot import: " + (err.empty() ? "malformed OBJ" : err));
   }
-  const std::vector<tinyobj::real_t>& v = attrib.vertices;
-  CheckZeroCoordinates(text, v, name);
   TriangleSoup soup;
-  const int num_points = static_cast<int>(v.size() / 3);
-  soup.points.reserve(static_cast<std::size_t>(num_points));
-  for (int i = 0; i < num_points; ++i) {
-    soup.points.emplace_back(scale_to_m * v[3 * i], scale_to_m * v[3 * i + 1], scale_to_m * v[3 * i + 2]);
-  }
+  soup.points = ReadVertexPositions(text, attrib.vertices.size() / 3, scale_to_m, name);
+  const int num_points = static_cast<int>(soup.points.size());
   int nonconvex = 0, first_nonconvex = -1;
   std::vector<Eigen::Vector3d> corners;
   for (const tinyobj::shape_t& shape : shapes) {

@@ -4,9 +4,13 @@
 /// the format nearly every scanned-object dataset (YCB, Google Scanned Objects) ships. It
 /// reads a 16k-triangle YCB scan in about 4 ms; assimp's first import in a process took
 /// 56 ms here (its importer registry and two 16 MiB buffers; 78–104 ms in a fresh child,
-/// as the tools ran it), later ones about 5 ms. The coordinates are the same: both read
-/// floats, and on the 36 YCB scans every coordinate is bit-identical. Unlike assimp's importers it is fuzzed in-process
-/// (tests/fuzz/fuzz_mesh_import.cc), so the tools need no child process for OBJ files.
+/// as the tools ran it), later ones about 5 ms. tinyobjloader gives the faces; the vertex
+/// coordinates are parsed here, as doubles correctly rounded from the file's decimals
+/// (std::from_chars, equal to strtod), so a mesh written with 17 digits reads back bit for
+/// bit and plans as its arrays do. assimp (and tinyobjloader's own parse) read floats: other
+/// formats' coordinates stay float-rounded. Unlike assimp's importers it is fuzzed
+/// in-process (tests/fuzz/fuzz_mesh_import.cc), so the tools need no child process for OBJ
+/// files.
 
 #include <string>
 #include <string_view>

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import grasp_planner as gp
+from conftest import without_timings
 
 
 def box(size=(0.06, 0.04, 0.1)):
@@ -87,3 +88,35 @@ def test_a_box_from_arrays_is_planned(tmp_path):
     assert np.all(np.min(np.abs(np.abs(g.contact_positions) - half), axis=1) < 1e-9)
     # and the forces balance (A2).
     np.testing.assert_allclose(g.forces.sum(axis=0), 0, atol=1e-9 * np.abs(g.forces).max())
+
+
+def torus(R=0.04, r=0.015, n=64, m=32):
+    """A torus about z (m): n x m vertices, outward-facing triangles."""
+    u, v = np.meshgrid(np.arange(n) * 2 * np.pi / n, np.arange(m) * 2 * np.pi / m, indexing="ij")
+    V = np.stack([(R + r * np.cos(v)) * np.cos(u), (R + r * np.cos(v)) * np.sin(u), r * np.sin(v)], -1).reshape(-1, 3)
+    F = []
+    for i in range(n):
+        for j in range(m):
+            a, b, c, d = i * m + j, ((i + 1) % n) * m + j, ((i + 1) % n) * m + (j + 1) % m, i * m + (j + 1) % m
+            F += [[a, b, c], [a, c, d]]
+    return V, np.array(F)
+
+
+def test_arrays_written_as_obj_with_17_digits_plan_as_the_arrays(tmp_path):
+    # The OBJ reader reads doubles, correctly rounded: 17 significant digits give back every
+    # coordinate bit for bit, so the file plans exactly as the arrays do (it read floats until
+    # 2026-12-23: contacts then differed by about 1e-7 m).
+    V, F = torus()
+    path = tmp_path / "torus.obj"
+    path.write_text("".join("v %.17g %.17g %.17g\n" % tuple(p) for p in V) +
+                    "".join("f %d %d %d\n" % tuple(f + 1) for f in F))
+    from_file, from_arrays = gp.load_mesh(str(path)), gp.Mesh(V, F, name="torus")
+    # (both keep the vertices in the order the faces first use them)
+    np.testing.assert_array_equal(np.asarray(from_file.vertices), np.asarray(from_arrays.vertices))
+    hand = gp.Hand(fingers=3, friction=0.5)
+    a = without_timings(gp.plan(from_arrays, hand, top=5).data)
+    b = without_timings(gp.plan(from_file, hand, top=5).data)
+    assert a["grasps"] and a["frictional_grasps"]
+    for plan in (a, b):
+        plan["mesh"].pop("file")
+    assert a == b

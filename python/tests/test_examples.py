@@ -29,13 +29,20 @@ def test_quickstart(tmp_path):
     assert plan.is_success and plan.best.verdict.startswith("stable")
 
 
-def test_open3d_mesh_plans_as_the_file_does():
+def test_open3d_mesh_plans_as_the_file_does_in_float():
     o3d = pytest.importorskip("open3d")  # python3-open3d, installed by scripts/install-deps.sh
     path = str(SOURCE_DIR / "meshes" / "ycb_006_mustard_bottle.obj")
     mesh_o3d = o3d.io.read_triangle_mesh(path)
+    # Open3D reads an OBJ's coordinates as floats; the planner's reader as doubles (correctly
+    # rounded). On this file Open3D's are exactly the planner's rounded to float, with the
+    # same triangles, so its mesh plans as the file's rounded to float does.
+    mesh = gp.load_mesh(path)
+    as_float = np.asarray(mesh.vertices).astype(np.float32).astype(np.float64)
+    np.testing.assert_array_equal(np.asarray(mesh_o3d.vertices), as_float)
+    np.testing.assert_array_equal(np.asarray(mesh_o3d.triangles), np.asarray(mesh.faces))
     from_open3d = gp.plan(gp.Mesh(np.asarray(mesh_o3d.vertices), np.asarray(mesh_o3d.triangles), name=path),
                           gp.Hand(), top=3)
-    from_file = gp.plan(gp.load_mesh(path), gp.Hand(), top=3)
+    from_file = gp.plan(gp.Mesh(as_float, np.asarray(mesh.faces), name=path), gp.Hand(), top=3)
     assert from_open3d.grasps and without_timings(from_open3d.data) == without_timings(from_file.data)
     out = run_example("plan_open3d.py")
     assert "<Plan success" in out and "λ_min" in out

@@ -1,6 +1,6 @@
-// The in-process OBJ reader (tinyobjloader) against assimp, which read OBJ files before it:
-// the same coordinates on real scans, the same triangles from polygons, and errors that
-// name the file or face.
+// The in-process OBJ reader (tinyobjloader for the faces, std::from_chars for the
+// coordinates) against assimp, which read OBJ files before it, and strtod: correctly rounded
+// double coordinates, the same triangles from polygons, and errors that name the file or face.
 #include "geometry/obj_import.h"
 
 #include <assimp/Importer.hpp>
@@ -9,7 +9,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <random>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -70,7 +72,29 @@ double Area(const TriangleSoup& soup) {
   return area;
 }
 
-TEST(ObjImportTest, YcbScansReadAsAssimpReadThem) {
+/// Each "v" line's first three fields, as strtod reads them (correctly rounded to double).
+std::vector<Vector3d> StrtodVertices(const std::string& text) {
+  std::istringstream lines(text);
+  std::string line;
+  std::vector<Vector3d> v;
+  while (std::getline(lines, line)) {
+    if (line.rfind("v ", 0) != 0) continue;
+    std::istringstream fields(line.substr(2));
+    std::string field;
+    Vector3d p = Vector3d::Zero();
+    for (int k = 0; k < 3 && fields >> field; ++k) p[k] = std::strtod(field.c_str(), nullptr);
+    v.push_back(p);
+  }
+  return v;
+}
+
+/// One float ulp at |x|.
+double FloatUlp(double x) {
+  const float f = std::abs(static_cast<float>(x));
+  return static_cast<double>(std::nextafter(f, 2 * f + 1) - f);
+}
+
+TEST(ObjImportTest, YcbScansReadAsAssimpReadThemInDouble) {
   for (const char* name : {"ycb_006_mustard_bottle", "ycb_025_mug", "ycb_035_power_drill", "ref_stanford_bunny"}) {
     SCOPED_TRACE(name);
     const std::string text = Read(std::string(GRASP_SHARED_MESHES) + "/" + name + ".obj");
@@ -78,31 +102,53 @@ TEST(ObjImportTest, YcbScansReadAsAssimpReadThem) {
     const TriangleSoup soup = ImportObjSoup(text, name, 1.0);
     EXPECT_EQ(soup.meshes, 1);
     EXPECT_THAT(soup.warnings, IsEmpty());
-    // Bit for bit: both parse each coordinate to a float.
-    EXPECT_EQ(Corners(soup), AssimpCorners(text));
+    // The vertices are strtod's, bit for bit; the triangles are assimp's, in its order, with
+    // its float coordinates at most one float ulp from ours rounded to float.
+    EXPECT_EQ(soup.points, StrtodVertices(text));
+    const std::vector<Vector3d> assimp = AssimpCorners(text), ours = Corners(soup);
+    ASSERT_EQ(assimp.size(), ours.size());
+    std::size_t beyond = 0;
+    for (std::size_t i = 0; i < ours.size(); ++i)
+      for (int k = 0; k < 3; ++k)
+        beyond += std::abs(static_cast<double>(static_cast<float>(ours[i][k])) - assimp[i][k]) > FloatUlp(ours[i][k]);
+    EXPECT_EQ(beyond, 0u);
   }
 }
 
-TEST(ObjImportTest, CoordinatesAreCorrectlyRoundedFloats) {
-  // Spot the cow: assimp's fast_atof rounds 40 of its 8790 coordinates one float ulp off;
-  // tinyobjloader's agree with strtof (correctly rounded) on every one.
-  const std::string text = Read(std::string(GRASP_SHARED_MESHES) + "/ref_spot.obj");
-  const TriangleSoup soup = ImportObjSoup(text, "spot", 1.0);
-  std::istringstream lines(text);
-  std::string line;
-  std::size_t v = 0, assimp_off = 0;
-  while (std::getline(lines, line)) {
-    if (line.rfind("v ", 0) != 0) continue;
-    std::istringstream fields(line.substr(2));
-    std::string field;
-    for (int k = 0; k < 3 && fields >> field; ++k) {
-      EXPECT_EQ(soup.points[v][k], static_cast<double>(std::strtof(field.c_str(), nullptr))) << line;
-    }
-    ++v;
+TEST(ObjImportTest, CoordinatesAreCorrectlyRoundedDoubles) {
+  // The coordinate, read as a float before: -0.06286511570215225.
+  const TriangleSoup one = ImportObjSoup("v -0.062865114925476906 1e-320 +2.5E3\n", "one", 1.0);
+  ASSERT_EQ(one.points.size(), 1u);
+  EXPECT_EQ(one.points[0], Vector3d(-0.062865114925476906, std::strtod("1e-320", nullptr), 2500.0));
+  // Seeded doubles of every magnitude a mesh has, written with 17 significant digits (which
+  // round-trip), read back bit for bit, and equal to strtod's.
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-12, 6);
+  std::vector<double> values;
+  std::string text;
+  char buffer[64];
+  for (int i = 0; i < 3000; ++i) {
+    values.push_back(std::ldexp(mantissa(random), 3 * exponent(random)));
+    std::snprintf(buffer, sizeof buffer, "%.17g", values.back());
+    text += (i % 3 == 0 ? "v " : " ") + std::string(buffer) + (i % 3 == 2 ? "\n" : "");
   }
-  EXPECT_EQ(v, soup.points.size());
-  const std::vector<Vector3d> assimp = AssimpCorners(text), ours = Corners(soup);
+  const TriangleSoup soup = ImportObjSoup(text, "seeded", 1.0);
+  ASSERT_EQ(soup.points.size(), 1000u);
+  const std::vector<Vector3d> strtod = StrtodVertices(text);
+  for (std::size_t v = 0; v < 1000; ++v)
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(soup.points[v][k], values[3 * v + static_cast<std::size_t>(k)]) << v;
+      ASSERT_EQ(soup.points[v][k], strtod[v][k]) << v;
+    }
+  // Spot the cow: assimp's fast_atof rounds 40 of its 8790 coordinates one float ulp off the
+  // correctly rounded float (strtof), so assimp's reading is no reference to within an ulp.
+  const std::string cow = Read(std::string(GRASP_SHARED_MESHES) + "/ref_spot.obj");
+  const TriangleSoup spot = ImportObjSoup(cow, "spot", 1.0);
+  EXPECT_EQ(spot.points, StrtodVertices(cow));
+  const std::vector<Vector3d> assimp = AssimpCorners(cow), ours = Corners(spot);
   ASSERT_EQ(assimp.size(), ours.size());
+  std::size_t assimp_off = 0;
   for (std::size_t i = 0; i < ours.size(); ++i) {
     for (int k = 0; k < 3; ++k) {
       const float a = static_cast<float>(assimp[i][k]), b = static_cast<float>(ours[i][k]);
@@ -174,12 +220,14 @@ TEST(ObjImportTest, BadIndicesAreNamedErrors) {
               ThrowsMessage<std::invalid_argument>(HasSubstr("far.obj: face 1 refers to vertex 8, but there are 3")));
   EXPECT_THAT([&] { LoadMesh(dir.Write("rel.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n")); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("rel.obj: face 0 refers to vertex -1")));
-  // tinyobjloader reads these as 0; they are errors naming the vertex (zeros that are zeros
-  // are fine, "+0" included).
+  // tinyobjloader reads these as 0 (or "1.5abc" as 1.5); they are errors naming the vertex
+  // (zeros that are zeros are fine, "+0" included).
   for (const auto& [coordinate, message] : {std::pair{"nan", "vertex 2 has a non-finite coordinate ('nan')"},
                                             {"-inf", "vertex 2 has a non-finite coordinate ('-inf')"},
-                                            {"zero", "vertex 2 has a non-finite coordinate ('zero')"},
-                                            {"0x", "vertex 2 has a non-finite coordinate ('0x')"},
+                                            {"1e999", "vertex 2 has a non-finite coordinate ('1e999')"},
+                                            {"zero", "vertex 2 has a coordinate that is not a number ('zero')"},
+                                            {"0x", "vertex 2 has a coordinate that is not a number ('0x')"},
+                                            {"1.5abc", "vertex 2 has a coordinate that is not a number ('1.5abc')"},
                                             {"", "vertex 2 has 2 coordinates, not 3"}}) {
     SCOPED_TRACE(coordinate);
     const std::string text = std::string("v 0 0 0\n v\t1 +0 0.0\r\nv 0 1 ") + coordinate + "\nf 1 2 3\n";
