@@ -178,16 +178,16 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   app.add_flag("--baseline", baseline, "also time an FCL BVH build per mesh (bvh_seconds), for the cost ratio");
   app.add_option("--mesh-timeout", mesh_timeout, "kill a mesh's planning after this many seconds (default none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grasp::io::NonNegative("s"));
   app.add_option("--memory-limit", memory_limit, "address-space limit per mesh, MiB (default none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grasp::io::NonNegative("MiB"));
   app.add_option("--simulate", simulate_top,
                  "also run the physics-engine trials (grasp-sim's defaults) of each list's first N grasps: the sim_* "
                  "columns (default 0: none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grasp::io::NonNegative(""));
   app.add_option("--default-density", default_density,
                  "kg/m^3 for the trials when neither --mass nor --density is given (default 500)")
-      ->check(CLI::PositiveNumber);
+      ->check(grasp::io::Positive("kg/m^3"));
   app.add_flag("--quiet,-q", quiet, "no progress bar and no summary");
 
   std::vector<std::string> merge_inputs;

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   app.add_option("MESH", path, "mesh file (any format assimp imports)")->required();
   auto* units_option = app.add_option("--units", units, "length unit of the file: m, cm, mm or in (default m)");
   app.add_option("--scale", scale, "metres per file unit, instead of --units")
-      ->check(CLI::PositiveNumber)
+      ->check(grasp::io::Positive("m per unit"))
       ->excludes(units_option);
   app.add_flag("--json", as_json, "write the report as JSON to stdout");
   std::string points_path;
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   app.add_option("--fingertip-radius", tip_radius,
                  "fingertip radius (m) for near_crease, which looks as far as the planner does: half of it "
                  "(default 0.01)")
-      ->check(CLI::PositiveNumber);
+      ->check(grasp::io::Positive("m"));
   if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-inspect")) return *code;
   return grasp::io::RunTool("grasp-inspect", [&]() -> int {
     grasp::geometry::MeshLoadOptions options;

@@ -69,41 +69,42 @@ int main(int argc, char** argv) {
   app.add_option("--mesh", mesh_override, "the object's mesh (default: the plan's mesh.file, at its units_scale)");
   app.add_option("--mass", mass, "object mass (kg); default the plan's request mass, else its density, else "
                                  "--default-density, times the mesh volume")
-      ->check(CLI::PositiveNumber);
+      ->check(grasp::io::Positive("kg"));
   app.add_option("--default-density", default_density, "kg/m^3 when the plan has neither mass nor density")
-      ->check(CLI::PositiveNumber)
+      ->check(grasp::io::Positive("kg/m^3"))
       ->capture_default_str();
-  app.add_option("--top", top, "simulate the first N grasps of each list (0: all)")->check(CLI::NonNegativeNumber);
+  app.add_option("--top", top, "simulate the first N grasps of each list (0: all)")
+      ->check(grasp::io::NonNegative(""));
   app.add_flag("--with-friction", with_friction,
                "simulate the frictionless list with the hand's friction too (default: without friction, its model)");
   app.add_option("--random-trials", trial.random_trials, "seeded kick + pose-offset trials per grasp")
-      ->check(CLI::NonNegativeNumber)
+      ->check(grasp::io::NonNegative(""))
       ->capture_default_str();
   app.add_option("--seed", trial.seed, "seed of the random trials")->capture_default_str();
   app.add_option("--hold-time", trial.hold_time, "s the pose is watched after each perturbation")
-      ->check(CLI::PositiveNumber)
+      ->check(grasp::io::Positive("s"))
       ->capture_default_str();
   app.add_option("--max-translation", trial.max_translation, "success bound (m) on the centre's displacement")
-      ->check(CLI::PositiveNumber)
+      ->check(grasp::io::Positive("m"))
       ->capture_default_str();
   app.add_option("--max-rotation-deg", max_rotation_deg, "success bound (deg) on the rotation")
-      ->check(CLI::PositiveNumber)
+      ->check(grasp::io::Positive("deg"))
       ->capture_default_str();
   app.add_option("--tip-mass", trial.tip_mass, "kg, each fingertip body (default min(0.02, 0.1 x the object's mass))")
-      ->check(CLI::PositiveNumber);
+      ->check(grasp::io::Positive("kg"));
   app.add_option("--timestep", trial.timestep,
                  "s, the engine's step (default min(0.001, 0.25 / the stiffest servo's frequency))")
-      ->check(CLI::PositiveNumber);
+      ->check(grasp::io::Positive("s"));
   app.add_option("--placement-sigma", trial.placement_sigma,
                  "m: place each fingertip off its planned contact by a seeded Gaussian tangent offset of this "
                  "sigma per axis, drawn per trial (placement error; 0: exact)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(grasp::io::NonNegative("m"))
       ->capture_default_str();
   app.add_option("--lists", lists, "which lists to simulate: grasps, frictional_grasps or both")
       ->check(CLI::IsMember({"grasps", "frictional_grasps", "both"}))
       ->capture_default_str();
   app.add_option("--threads", threads, "grasps simulated at once (OpenMP; 0: the default)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grasp::io::NonNegative(""));
   if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-sim")) return *code;
 
   return grasp::io::RunTool("grasp-sim", [&]() -> int {

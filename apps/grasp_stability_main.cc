@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   app.add_option("--characteristic-length", length,
                  "length L (m) that scales rotations in the ranking value (default: RMS "
                  "distance of the contacts from the reference point)")
-      ->check(CLI::PositiveNumber);
+      ->check(grasp::io::Positive("m"));
   app.add_flag("--no-grip-force", no_grip, "skip the grip-force range and optimum");
   if (const std::optional<int> code = grasp::io::ParseCommandLine(app, argc, argv, "grasp-stability")) return *code;
 

@@ -60,10 +60,12 @@ jq '.mesh.file = "'"$tmp"'/absent.obj"' "$tmp/plan.json" >"$tmp/absent.json"
 bad "absent mesh" "absent.obj" "$tmp/absent.json"
 jq '.grasps[1].contacts[0].force |= map(-.)' "$tmp/plan.json" >"$tmp/pull.json"
 bad "pulling finger" "grasps\[1\]\.contacts" "$tmp/pull.json" --top 2
-bad "negative mass" "mass" "$tmp/plan.json" --mass -1
-bad "zero hold time" "hold-time" "$tmp/plan.json" --hold-time 0
+bad "negative mass" "--mass: -1: must be > 0 kg " "$tmp/plan.json" --mass -1
+bad "zero hold time" "--hold-time: 0: must be > 0 s " "$tmp/plan.json" --hold-time 0
+bad "mass not a number" "--mass: nan: not a finite number " "$tmp/plan.json" --mass nan
 bad "unknown list" "lists" "$tmp/plan.json" --lists some
 bad "unresolved servo" "timestep" "$tmp/plan.json" --timestep 0.05
-bad "negative placement error" "placement-sigma" "$tmp/plan.json" --placement-sigma -0.001
+# The bound in words, not CLI11's range of two 300-digit numbers.
+bad "negative placement error" "--placement-sigma: -0.001: must be >= 0 m " "$tmp/plan.json" --placement-sigma -0.001
 [ "$(run --help)" = 0 ] && ok || fail "help"
 finish
