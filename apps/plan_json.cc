@@ -48,7 +48,8 @@ std::vector<std::pair<std::string, double>> JointValues(const json& j, const std
 planner::HandModel ParseUrdfHand(const json& j, const std::string& source, const planner::HandModel& defaults,
                                  bool validate) {
   CheckKeys(j, {"name", "comment", "urdf", "palm_link", "approach_axis", "fingers", "couplings", "preshape",
-                "pregrasp", "stiffness", "joint_stiffness", "structure_stiffness", "grip_force", "friction", "table"},
+                "pregrasp", "stiffness", "joint_stiffness", "structure_stiffness", "grip_force", "max_grip_force",
+                "friction", "table"},
             source, "");
   auto text = [&](const json& o, const char* key, const std::string& path) {
     const json& v = Require(o, key, source, path);
@@ -140,9 +141,9 @@ planner::HandModel ParseUrdfHand(const json& j, const std::string& source, const
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(e.what());  // already names the file
   }
-  // Stiffness, grip force, friction and table as in a fingertip hand file.
+  // Stiffness, grip force, its largest, friction and table as in a fingertip hand file.
   json rest = json::object();
-  for (const char* key : {"stiffness", "grip_force", "friction", "table"})
+  for (const char* key : {"stiffness", "grip_force", "max_grip_force", "friction", "table"})
     if (j.contains(key)) rest[key] = j[key];
   const planner::HandModel fields = ParseHandJson(rest.dump(), source, defaults, /*validate=*/false);
   planner::HandModel model;
@@ -173,8 +174,8 @@ planner::HandModel ParseHandJson(const std::string& text, const std::string& sou
   }
   if (!j.is_object()) Fail(source, "", "expected a JSON object at the top level, got " + TypeName(j));
   if (j.contains("urdf")) return ParseUrdfHand(j, source, defaults, validate);
-  CheckKeys(j, {"fingers", "tip_radius", "tip_curvature", "stiffness", "grip_force", "link_radius", "link_length",
-                "max_span", "min_spacing", "friction", "table", "name", "comment"},
+  CheckKeys(j, {"fingers", "tip_radius", "tip_curvature", "stiffness", "grip_force", "max_grip_force", "link_radius",
+                "link_length", "max_span", "min_spacing", "friction", "table", "name", "comment"},
             source, "");
   planner::HandModel hand = defaults;
   auto number = [&](const char* key, double* out) {
@@ -197,6 +198,7 @@ planner::HandModel ParseHandJson(const std::string& text, const std::string& sou
     if (j[key].is_null()) out->reset();  // null: the default that follows the tip radius
     else *out = ReadNumber(j[key], source, key);
   };
+  optional_number("max_grip_force", &hand.max_grip_force);
   optional_number("link_radius", &hand.link_radius);
   number("link_length", &hand.link_length);
   number("max_span", &hand.max_span);
@@ -316,6 +318,7 @@ json HandToJson(const planner::HandModel& hand) {
   j["tip_curvature"] = hand.fingertip_curvature();
   j["stiffness"] = Vec(hand.stiffness);
   j["grip_force"] = hand.grip_force;
+  j["max_grip_force"] = std::isfinite(hand.finger_force_limit()) ? json(hand.finger_force_limit()) : json(nullptr);
   j["link_radius"] = hand.finger_link_radius();
   j["link_length"] = hand.link_length;
   j["max_span"] = hand.max_span;

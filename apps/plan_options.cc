@@ -18,6 +18,9 @@ void AddPlanOptions(CLI::App& app, PlanOptions& o) {
                  "contact springs, N/m: k_n k_1 k_2, or one value for all three (default 1000 1000 1000)")
       ->expected(1, 3);
   app.add_option("--force", o.force, "grip force: the mean normal force, N (default 5)");
+  app.add_option("--max-grip-force", o.max_force,
+                 "the largest normal force one fingertip presses with, N: contact sets (and weights) that need more "
+                 "are rejected (default 4 x the grip force; a URDF hand: its joints' effort limits)");
   app.add_option("--link-radius", o.link_radius, "finger link capsule radius, m (default 0.7 x the tip radius)");
   app.add_option("--link-length", o.link_length, "finger link length behind the tip, m (default 0.1)");
   app.add_option("--span", o.span, "largest distance between fingertip centres, m (default 0.25)");
@@ -88,6 +91,7 @@ planner::HandModel MakeHand(const PlanOptions& o) {
                                 ": give k_n k_1 k_2 (3 values) or one value for all three, not 2");
   }
   if (o.force) hand.grip_force = *o.force;
+  if (o.max_force) hand.max_grip_force = *o.max_force;
   if (o.link_radius) hand.link_radius = *o.link_radius;
   if (o.link_length) hand.link_length = *o.link_length;
   if (o.span) hand.max_span = *o.span;

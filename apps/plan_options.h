@@ -18,7 +18,7 @@ namespace grasp::io {
 struct PlanOptions {
   std::string hand_path;
   std::optional<int> fingers;
-  std::optional<double> tip_radius, force, friction, table_z, link_radius, link_length, span, min_separation;
+  std::optional<double> tip_radius, force, max_force, friction, table_z, link_radius, link_length, span, min_separation;
   std::vector<double> stiffness;
   std::vector<double> table_normal;  ///< with --table: its up direction (3 numbers; default 0 0 1).
   std::optional<double> mass, density;  ///< the object's weight: kg, or kg/m³ × the mesh's volume.

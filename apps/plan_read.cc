@@ -187,6 +187,8 @@ class PlanChecker {
       if (h.contains(key)) Number(h[key], At("hand", key));
     if (h.contains("stiffness")) Vector(h["stiffness"], "hand.stiffness", 3);
     if (h.contains("friction") && !h["friction"].is_null()) NonNegative(h["friction"], "hand.friction");
+    if (h.contains("max_grip_force") && !h["max_grip_force"].is_null())
+      Positive(h["max_grip_force"], "hand.max_grip_force");
     if (h.contains("table") && !h["table"].is_null()) {
       Object(h["table"], "hand.table");
       Vector(Req(h["table"], "normal", "hand.table"), "hand.table.normal", 3);

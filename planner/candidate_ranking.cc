@@ -36,6 +36,7 @@ Evaluation EvaluateProposals(const std::vector<ContactSet>& proposals, const Pla
   struct Outcome {
     std::optional<CandidateRejection> rejection;
     RankValue rank;
+    double peak_normal_force{0};
   };
   constexpr long kBlock = 4096;  // large enough that the barrier per block costs little
   const long total = static_cast<long>(proposals.size());
@@ -73,6 +74,7 @@ Evaluation EvaluateProposals(const std::vector<ContactSet>& proposals, const Pla
                           ? PlaceInCones(patches, ctx, &placement, &proposals[i])
                           : Place(patches, ctx, ctx.max_offset, &placement, nullptr, &proposals[i]);
         if (!e.rejection && rank) e.rank = Rank(placement.contacts, ctx, model);
+        if (e.rejection == CandidateRejection::kOverMaxGripForce) e.peak_normal_force = placement.peak_normal_force;
       }
     }
     out.evaluated += end - begin;
@@ -81,6 +83,8 @@ Evaluation EvaluateProposals(const std::vector<ContactSet>& proposals, const Pla
       if (!e.rejection) ++taken;
       if (e.rejection) {
         ++out.rejected[static_cast<int>(*e.rejection)];
+        if (e.rejection == CandidateRejection::kOverMaxGripForce)
+          out.least_force_over_limit = std::min(out.least_force_over_limit.value_or(e.peak_normal_force), e.peak_normal_force);
         continue;
       }
       if (static_cast<long>(out.accepted.size()) >= budget) {

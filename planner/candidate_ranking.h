@@ -38,6 +38,9 @@ struct Evaluation {
   std::vector<RankValue> ranks;      ///< of `accepted` (when ranked).
   RejectionCounts rejected{};        ///< the proposals that were not accepted, by reason.
   long evaluated{0};                 ///< proposals evaluated.
+  /// The least peak finger force (N, Placement::peak_normal_force) of the proposals rejected
+  /// as over the hand's max_grip_force: what the easiest of them would need.
+  std::optional<double> least_force_over_limit;
   bool budget_reached{false};
   bool time_limit_reached{false};
 };

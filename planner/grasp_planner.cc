@@ -311,6 +311,10 @@ std::vector<PlannedGrasp> RankAndSelect(internal::StiffnessModel model, const st
   const internal::Evaluation evaluation =
       internal::EvaluateProposals(candidates, ctx, request.max_candidates, deadline, true, model);
   stats->proposals += evaluation.evaluated;
+  if (evaluation.least_force_over_limit)
+    stats->least_force_over_limit =
+        std::min(stats->least_force_over_limit.value_or(*evaluation.least_force_over_limit),
+                 *evaluation.least_force_over_limit);
   stats->budget_reached = stats->budget_reached || evaluation.budget_reached;
   stats->time_limit_reached = stats->time_limit_reached || evaluation.time_limit_reached;
   *list.ranked = static_cast<long>(evaluation.accepted.size());
@@ -328,11 +332,52 @@ std::vector<PlannedGrasp> RankAndSelect(internal::StiffnessModel model, const st
   return std::move(selected.grasps);
 }
 
+/// How many contact sets both lists rejected for `reason`.
+long RejectedFor(const GraspPlanStats& stats, CandidateRejection reason) {
+  long count = 0;
+  for (const auto* list : {&stats.candidates_rejected, &stats.frictional_candidates_rejected})
+    for (const auto& [name, n] : *list)
+      if (name == ToString(reason)) count += n;
+  return count;
+}
+
+/// With a weight, how the hand's force limits turned contact sets away ("" when they did
+/// not): how many needed more than max_grip_force at a finger (and the least of them, N),
+/// how many hand postures more than a joint's effort limit.
+std::string OverLimits(const GraspPlanResult& result, const HandModel& hand) {
+  if (!result.load) return "";
+  const long over_force = RejectedFor(result.stats, CandidateRejection::kOverMaxGripForce);
+  const long over_effort = RejectedFor(result.stats, CandidateRejection::kHandEffortLimit);
+  if (over_force == 0 && over_effort == 0) return "";
+  std::ostringstream msg;
+  if (over_force > 0) {
+    msg << over_force << " contact sets need more than its max_grip_force (" << hand.finger_force_limit()
+        << " N) at a finger";
+    if (result.stats.least_force_over_limit) msg << " (the least of them " << *result.stats.least_force_over_limit << " N)";
+  }
+  if (over_force > 0 && over_effort > 0) msg << ", ";
+  if (over_effort > 0) msg << over_effort << " hand postures more than a joint's effort limit";
+  return msg.str();
+}
+
+/// "the weight, 9.81 N (1 kg)": the plan's load.
+std::string WeightText(const GraspPlanResult& result) {
+  std::ostringstream msg;
+  msg << "the weight, " << result.load->force.norm() << " N (" << result.mass << " kg)";
+  return msg.str();
+}
+
 /// The plan's status and message from the lists it holds.
 void SetStatus(const ObjectModel& object, const HandModel& hand, const GraspPlanRequest& request,
                GraspPlanResult* result) {
   const GraspPlanStats& stats = result->stats;
-  if (result->grasps.empty() && result->frictional_grasps.empty()) {
+  const std::string over_limits = OverLimits(*result, hand);
+  if (result->grasps.empty() && result->frictional_grasps.empty() && !over_limits.empty() &&
+      !stats.time_limit_reached) {
+    // A weight no grasp carries within the hand's strength: no stable grasp, and what it would take.
+    result->status = GraspPlanStatus::kNoStableGrasp;
+    result->message = "no grasp holds " + WeightText(*result) + ", within the hand's limits: " + over_limits;
+  } else if (result->grasps.empty() && result->frictional_grasps.empty()) {
     result->status = stats.time_limit_reached ? GraspPlanStatus::kTimeLimit : GraspPlanStatus::kNoGrasp;
     std::ostringstream msg;
     msg << "no equilibrium grasp found";
@@ -346,7 +391,8 @@ void SetStatus(const ObjectModel& object, const HandModel& hand, const GraspPlan
     result->message = msg.str();
   } else if (result->recommended.empty()) {
     result->status = GraspPlanStatus::kNoStableGrasp;
-    result->message = NoneStable(*result, hand);
+    result->message =
+        NoneStable(*result, hand) + (over_limits.empty() ? "" : "; with " + WeightText(*result) + ", " + over_limits);
   } else {
     result->status = GraspPlanStatus::kSuccess;
     if (stats.time_limit_reached) result->message = "time limit reached: ranked the candidates found so far";

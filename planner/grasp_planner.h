@@ -192,6 +192,9 @@ struct GraspPlanStats {
   bool budget_reached{false};
   /// With a friction coefficient the frictional stages ran.
   bool frictional_ran{false};
+  /// Of the contact sets rejected as "over_max_grip_force" in the rank stages (both lists),
+  /// the least peak finger force (N) one of them needed; none when there were none.
+  std::optional<double> least_force_over_limit;
   /// Seconds per stage (ToString(PlanStage)), and "total": prepare only when the plan built
   /// the object (PlanGrasps() from a mesh), then sites, generate, rank, analyse, and with
   /// friction rank_frictional and analyse_frictional.

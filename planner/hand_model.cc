@@ -38,6 +38,11 @@ void ValidateHand(const HandModel& hand) {
     Fail("tip_curvature", *hand.tip_curvature, "must be finite");
   for (int i = 0; i < 3; ++i) RequirePositive("stiffness[" + std::to_string(i) + "]", hand.stiffness[i]);
   RequirePositive("grip_force", hand.grip_force);
+  if (hand.max_grip_force && !(std::isfinite(*hand.max_grip_force) && *hand.max_grip_force >= hand.grip_force)) {
+    std::ostringstream rule;
+    rule << "must be a finite force (N) of at least grip_force (" << hand.grip_force << " N)";
+    Fail("max_grip_force", *hand.max_grip_force, rule.str());
+  }
   // A derived field is named as derived, so that a user who never set it sees why.
   const std::string link_field = hand.link_radius ? "link_radius" : "link_radius (default 0.7 × tip_radius)";
   const std::string spacing_field = hand.min_spacing ? "min_spacing" : "min_spacing (default 2.2 × tip_radius)";

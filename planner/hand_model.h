@@ -5,6 +5,7 @@
 /// force; and its limits (span, spacing, an optional table).
 
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -28,6 +29,11 @@ inline constexpr double kMinSpacingInTipRadii = 2.2;
 /// also flag smooth bodies thinner than the tip (a 9 mm marker under a 10 mm tip, whose
 /// normals turn ±65° within 10 mm) as creased.
 inline constexpr double kCreaseReachInTipRadii = 0.5;
+/// The default largest finger force of ideal fingertips, in grip forces: 4 (20 N for the
+/// default 5 N grip). Without a load the fingers' mean is the grip force and each presses
+/// at least min_force_share of it, so no 3- or 4-finger grasp comes near it (at most 2.8
+/// and 3.7 grip forces); a weight carried by pushing does.
+inline constexpr double kMaxGripForceInGripForces = 4.0;
 
 /// A hand of `fingers` identical fingers. Defaults suit a common three-finger hand. The
 /// hand owns its geometry rules (FingertipCentre(), crease_reach(), and the defaults of
@@ -50,6 +56,13 @@ struct HandModel {
   /// The grip force (N), > 0: the mean normal force of the fingers; the equilibrium force
   /// distribution is scaled to it.
   double grip_force{5.0};
+  /// The largest normal force (N) one fingertip can press with, ≥ grip_force: a contact set
+  /// whose balanced forces need more at any finger (a weight carried by pushing, say) is
+  /// rejected ("over_max_grip_force"), and a plan whose weight no grasp carries within it ends
+  /// with no_stable_grasp. Default kMaxGripForceInGripForces × grip_force for ideal
+  /// fingertips. A URDF hand (`articulated`) is bounded by its joints' effort limits instead
+  /// (τ = Jᵀ f, "hand_effort_limit"); for it this bound applies only where it is set.
+  std::optional<double> max_grip_force;
   /// Finger link: a capsule of this radius (m) from the fingertip centre along the link
   /// axis (the contact's outward normal) for link_length (m). Below tip_radius (the link
   /// is thinner than the tip it carries); default kLinkRadiusInTipRadii × tip_radius.
@@ -77,6 +90,12 @@ struct HandModel {
   /// (The products are formed as r / 10 × 7 and r × 22 / 10, which round to 0.007 and 0.022
   /// for the default 0.01, as the fields read in a hand file.)
   double finger_link_radius() const { return link_radius ? *link_radius : tip_radius / 10 * (kLinkRadiusInTipRadii * 10); }
+  /// The largest finger force in force (N): max_grip_force, its default for ideal fingertips,
+  /// or +∞ for a URDF hand without one.
+  double finger_force_limit() const {
+    if (max_grip_force) return *max_grip_force;
+    return articulated ? std::numeric_limits<double>::infinity() : kMaxGripForceInGripForces * grip_force;
+  }
   /// The spacing in force (m).
   double min_tip_spacing() const { return min_spacing ? *min_spacing : tip_radius * (kMinSpacingInTipRadii * 10) / 10; }
   /// How far around a contact a crease rules it out (m): kCreaseReachInTipRadii × tip_radius.

@@ -1,6 +1,7 @@
 #include "planner/placement.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/surface_point_geometry.h"
@@ -85,8 +86,14 @@ std::optional<CandidateRejection> Place(const std::vector<SurfacePatch>& patches
   // The normals turn onto the forces, so each normal force is the force's size: rescale
   // to make their mean the grip force.
   double mean_size = 0;
-  for (const Eigen::Vector3d& f : balanced->f_C) mean_size += f.norm() / n_contacts;
+  double peak_size = 0;
+  for (const Eigen::Vector3d& f : balanced->f_C) {
+    mean_size += f.norm() / n_contacts;
+    peak_size = std::max(peak_size, f.norm());
+  }
   const double scale = ctx.load ? 1.0 : ctx.hand.grip_force / mean_size;  // a load fixes the forces' size
+  out->peak_normal_force = scale * peak_size;
+  if (out->peak_normal_force > ctx.hand.finger_force_limit()) return CandidateRejection::kOverMaxGripForce;
   for (int i = 0; i < n_contacts; ++i) {
     const SurfacePatch& patch = patches[i];
     stability::Contact& c = out->contacts[i];
@@ -120,6 +127,10 @@ std::optional<CandidateRejection> PlaceInCones(const std::vector<SurfacePatch>& 
     return ctx.load ? CandidateRejection::kLoadOutsideCones : CandidateRejection::kOutsideFrictionCones;
   Resize(n_contacts, out);
   out->tilt = balanced->tilt;
+  out->peak_normal_force = 0;
+  for (int i = 0; i < n_contacts; ++i)
+    out->peak_normal_force = std::max(out->peak_normal_force, -balanced->f_C[i].dot(n[i]));
+  if (out->peak_normal_force > ctx.hand.finger_force_limit()) return CandidateRejection::kOverMaxGripForce;
   for (int i = 0; i < n_contacts; ++i) {
     stability::Contact& c = out->contacts[i];
     c.p_OC = p[i];

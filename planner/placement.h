@@ -43,6 +43,9 @@ struct Placement {
   std::vector<Eigen::Vector3d> centres;    ///< fingertip centres (m, in O).
   std::vector<Eigen::Vector3d> link_axes;  ///< unit, from each centre out along its link.
   std::vector<double> tilt;                ///< rad, as BalancedForces::tilt.
+  /// The largest normal force of the balanced forces (N), set once they balance, also when
+  /// the set is then rejected as over the hand's max_grip_force.
+  double peak_normal_force{0};
 };
 
 /// The surface patches of a set's sites, into `patches` (resized; reused so that the hot

@@ -28,6 +28,7 @@ const char* ToString(CandidateRejection reason) {
     case CandidateRejection::kLoadNeedsPull: return "load_needs_pull";
     case CandidateRejection::kLoadBelowMinShare: return "load_below_min_force_share";
     case CandidateRejection::kLoadOutsideCones: return "load_outside_friction_cones";
+    case CandidateRejection::kOverMaxGripForce: return "over_max_grip_force";
   }
   return "unknown";
 }

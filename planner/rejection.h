@@ -40,8 +40,10 @@ enum class CandidateRejection {
   kLoadNeedsPull,      ///< a finger would have to pull to carry the load.
   kLoadBelowMinShare,  ///< carrying the load leaves a finger below min_force_share of the grip force.
   kLoadOutsideCones,   ///< frictional list: the forces that carry the load leave the friction cones.
+  // In the rank and analyse stages, with or without a load:
+  kOverMaxGripForce,  ///< a finger would press harder than the hand's max_grip_force (HandModel).
 };
-inline constexpr int kCandidateRejectionCount = 24;
+inline constexpr int kCandidateRejectionCount = 25;
 
 /// "no_equilibrium_within_tilt", "outside_friction_cones", "hand_span_exceeded",
 /// "fingertips_too_close", "fingers_collide", "final_no_equilibrium_on_mesh",
@@ -50,7 +52,8 @@ inline constexpr int kCandidateRejectionCount = 24;
 /// "final_outside_friction_cones", "final_contacts_invalid_for_the_model",
 /// "hand_unreachable", "hand_self_collision", "hand_below_table", "hand_hits_object",
 /// "hand_effort_limit", "hand_pregrasp_blocked", "near_duplicate", "load_needs_friction",
-/// "load_needs_pull", "load_below_min_force_share", "load_outside_friction_cones".
+/// "load_needs_pull", "load_below_min_force_share", "load_outside_friction_cones",
+/// "over_max_grip_force".
 const char* ToString(CandidateRejection reason);
 
 /// Counts indexed by CandidateRejection.

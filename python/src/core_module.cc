@@ -342,16 +342,18 @@ A hand: the ideal-fingertips model built from keyword arguments, or a hand file
 stiffness in N/m, forces in N.
 
 Hand(fingers=3, tip_radius=0.01, tip_curvature=None, stiffness=(1000, 1000, 1000),
-     grip_force=5.0, link_radius=None, link_length=0.1, max_span=0.25,
-     min_spacing=None, friction=None, table=None)
+     grip_force=5.0, max_grip_force=None, link_radius=None, link_length=0.1,
+     max_span=0.25, min_spacing=None, friction=None, table=None)
     tip_curvature: κ_f (1/m), default 1 / tip_radius; negative for a cup.
     stiffness: [k_n, k_1, k_2] of every contact spring.
+    max_grip_force: the most one fingertip presses with (N), default 4 grip forces.
     link_radius / min_spacing: default 0.7 / 2.2 tip radii.
     friction: Coulomb μ; with it plans also have frictional grasps.
     table: a Table the hand stays above.
 Raises ValueError naming the field ("hand.fingers = 7: must be 2 to 5").)doc")
       .def(py::init([](int fingers, double tip_radius, std::optional<double> tip_curvature, const py::object& stiffness,
-                       double grip_force, std::optional<double> link_radius, double link_length, double max_span,
+                       double grip_force, std::optional<double> max_grip_force, std::optional<double> link_radius,
+                       double link_length, double max_span,
                        std::optional<double> min_spacing, std::optional<double> friction,
                        std::optional<grasp::planner::TablePlane> table) {
              HandModel hand;
@@ -360,6 +362,7 @@ Raises ValueError naming the field ("hand.fingers = 7: must be 2 to 5").)doc")
              hand.tip_curvature = tip_curvature;
              hand.stiffness = ToVector3(stiffness, "hand.stiffness");
              hand.grip_force = grip_force;
+             hand.max_grip_force = max_grip_force;
              hand.link_radius = link_radius;
              hand.link_length = link_length;
              hand.max_span = max_span;
@@ -373,18 +376,21 @@ Raises ValueError naming the field ("hand.fingers = 7: must be 2 to 5").)doc")
            py::arg("tip_curvature") = py::none(),
            py::arg("stiffness") = std::vector<double>{HandModel{}.stiffness[0], HandModel{}.stiffness[1],
                                                       HandModel{}.stiffness[2]},
-           py::arg("grip_force") = HandModel{}.grip_force, py::arg("link_radius") = py::none(),
+           py::arg("grip_force") = HandModel{}.grip_force, py::arg("max_grip_force") = py::none(),
+           py::arg("link_radius") = py::none(),
            py::arg("link_length") = HandModel{}.link_length, py::arg("max_span") = HandModel{}.max_span,
            py::arg("min_spacing") = py::none(), py::arg("friction") = py::none(), py::arg("table") = py::none())
       .def_static(
           "from_file",
           [](const std::string& path, std::optional<double> friction, const py::object& stiffness,
-             std::optional<double> grip_force, std::optional<grasp::planner::TablePlane> table) {
+             std::optional<double> grip_force, std::optional<double> max_grip_force,
+             std::optional<grasp::planner::TablePlane> table) {
             // The fields grasp-plan's flags may change on a hand file, a URDF hand's too.
             HandModel hand = grasp::io::ParseHandJson(grasp::io::ReadTextFile(path), path, {}, /*validate=*/false);
             if (friction) hand.friction = *friction;
             if (!stiffness.is_none()) hand.stiffness = ToVector3(stiffness, "hand.stiffness");
             if (grip_force) hand.grip_force = *grip_force;
+            if (max_grip_force) hand.max_grip_force = *max_grip_force;
             if (table) hand.table = *table;
             try {
               grasp::planner::ValidateHand(hand);
@@ -394,11 +400,11 @@ Raises ValueError naming the field ("hand.fingers = 7: must be 2 to 5").)doc")
             return hand;
           },
           py::arg("path"), py::kw_only(), py::arg("friction") = py::none(), py::arg("stiffness") = py::none(),
-          py::arg("grip_force") = py::none(), py::arg("table") = py::none(),
+          py::arg("grip_force") = py::none(), py::arg("max_grip_force") = py::none(), py::arg("table") = py::none(),
           "Reads a hand file (docs/grasp-plan.md; with a `urdf` field a real hand, docs/hands.md), with "
-          "friction (μ), stiffness [k_n, k_1, k_2] (N/m), grip_force (N) and table in place of the file's when "
-          "given (grasp-plan's --friction, --stiffness, --force, --table). Raises ValueError naming the file and "
-          "field.")
+          "friction (μ), stiffness [k_n, k_1, k_2] (N/m), grip_force (N), max_grip_force (N) and table in place "
+          "of the file's when given (grasp-plan's --friction, --stiffness, --force, --max-grip-force, --table). "
+          "Raises ValueError naming the file and field.")
       .def(
           "with_table",
           [](const HandModel& self, std::optional<grasp::planner::TablePlane> table) {
@@ -413,6 +419,12 @@ Raises ValueError naming the field ("hand.fingers = 7: must be 2 to 5").)doc")
       .def_property_readonly("stiffness", [](const HandModel& h) { return std::vector<double>(h.stiffness.data(), h.stiffness.data() + 3); },
                              "[k_n, k_1, k_2] (N/m)")
       .def_readonly("grip_force", &HandModel::grip_force, "N")
+      .def_property_readonly(
+          "max_grip_force",
+          [](const HandModel& h) -> std::optional<double> {
+            return std::isfinite(h.finger_force_limit()) ? std::optional<double>(h.finger_force_limit()) : std::nullopt;
+          },
+          "the largest normal force of one fingertip in force (N), or None (a URDF hand bounded by its efforts)")
       .def_property_readonly("link_radius", &HandModel::finger_link_radius, "m")
       .def_readonly("link_length", &HandModel::link_length, "m")
       .def_readonly("max_span", &HandModel::max_span, "m")

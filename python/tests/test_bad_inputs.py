@@ -55,6 +55,9 @@ def test_bad_hands():
     raises(ValueError, "hand.tip_radius = -0.01", gp.Hand, tip_radius=-0.01)
     raises(ValueError, "hand.friction = -1", gp.Hand, friction=-1.0)
     raises(ValueError, "hand.grip_force", gp.Hand, grip_force=0.0)
+    raises(ValueError, "hand.max_grip_force = 4: must be a finite force (N) of at least grip_force (5 N)", gp.Hand,
+           max_grip_force=4.0)
+    raises(ValueError, "hand.max_grip_force = inf", gp.Hand, max_grip_force=float("inf"))
     raises(ValueError, "hand.stiffness: expected 3 numbers", gp.Hand, stiffness=[1000, 1000])
     raises(ValueError, "hand.stiffness = nan: must be finite", gp.Hand, stiffness=[1000, float("nan"), 1])
     raises(TypeError, "hand.stiffness: expected 3 numbers, got <class 'str'>", gp.Hand, stiffness="abc")
@@ -62,6 +65,15 @@ def test_bad_hands():
     raises(TypeError, "", gp.Hand, 3)  # keyword arguments only
     raises(ValueError, "table.normal: must not be zero", gp.Table, 0.0, [0, 0, 0])
     raises(ValueError, "table.offset = nan", gp.Table, float("nan"))
+
+
+def test_max_grip_force_defaults():
+    # Ideal fingertips: 4 grip forces unless given; a URDF hand: none (its effort limits bound it).
+    assert gp.Hand().max_grip_force == 20.0 and gp.Hand(grip_force=2.0).max_grip_force == 8.0
+    assert gp.Hand(max_grip_force=7.5).max_grip_force == 7.5 and gp.Hand().to_dict()["max_grip_force"] == 20.0
+    allegro = str(SOURCE_DIR / "hands" / "allegro_right" / "hand.json")
+    assert gp.Hand.from_file(allegro).max_grip_force is None
+    assert gp.Hand.from_file(allegro, max_grip_force=30.0).max_grip_force == 30.0
 
 
 def test_bad_hand_files(tmp_path):

@@ -164,6 +164,38 @@ for bad in "--mass -1|request.mass = -1" "--mass 1 --density 500|excludes" "--gr
   fi
 done
 
+# A hand's largest finger force (issue 34). A 1000-tonne mustard bottle with the default 5 N
+# grip is no stable grasp, naming the weight and the least finger force a contact set needed,
+# not a success whose grasps push with 1e7 N.
+if [ "$(run "$mesh" --friction 0.5 --mass 1e6 --top 2 --candidates 2000 -o "$tmp/heavy.json")" -eq 3 ] \
+   && jq -e '.status == "no_stable_grasp" and (.grasps + .frictional_grasps | length) == 0 and .recommended == []
+      and (.message | test("^no grasp holds the weight, 9.81e\\+06 N \\(1e\\+06 kg\\), within the hand.s limits: [0-9]+ contact sets need more than its max_grip_force \\(20 N\\) at a finger \\(the least of them [0-9.e+]+ N\\)$"))
+      and .stats.frictional_candidates_rejected.over_max_grip_force > 0 and .hand.max_grip_force == 20' "$tmp/heavy.json" >/dev/null
+then
+  ok
+else
+  fail "a weight beyond the hand: $(jq -c '{status, message, hand: .hand.max_grip_force}' "$tmp/heavy.json" 2>&1)"
+fi
+# Within a lower limit every contact of every reported grasp presses at most that hard (the
+# normal force recomputed from each contact's force and normal, -f . n), and the limit bites:
+# without it some contact presses harder.
+max_normal='[(.grasps + .frictional_grasps)[] | .contacts[] | -(.force[0]*.normal[0] + .force[1]*.normal[1] + .force[2]*.normal[2])] | max'
+if [ "$(run "$mesh" --friction 0.5 --mass 0.3 --top 5 --candidates 2000 --max-grip-force 6 -o "$tmp/limited.json")" -eq 0 ] \
+   && jq -e "(.hand.max_grip_force == 6) and (.stats.frictional_candidates_rejected.over_max_grip_force > 0)
+             and (.recommended | length) > 0 and ($max_normal) <= 6 + 1e-9" "$tmp/limited.json" >/dev/null \
+   && [ "$(run "$mesh" --friction 0.5 --mass 0.3 --top 5 --candidates 2000 -o "$tmp/unlimited.json")" -eq 0 ] \
+   && jq -e "($max_normal) > 6" "$tmp/unlimited.json" >/dev/null; then
+  ok
+else
+  fail "--max-grip-force 6: $(cat "$tmp/err") $(jq -c "{s: .status, m: ($max_normal)}" "$tmp/limited.json" 2>&1)"
+fi
+if [ "$(run "$mesh" --max-grip-force 2 -o "$tmp/weak.json")" -eq 2 ] && [ ! -e "$tmp/weak.json" ] \
+   && grep -q "hand.max_grip_force = 2: must be a finite force (N) of at least grip_force (5 N)" "$tmp/err"; then
+  ok
+else
+  fail "--max-grip-force below the grip: $(cat "$tmp/err")"
+fi
+
 # --report: the HTML page, self-contained (its browser test is tests/apps/report_browser_test.sh).
 if [ "$(run "$mesh" --top 2 --candidates 2000 --friction 0.5 --report "$tmp/plan.html")" -eq 0 ] \
    && grep -q '<script type="application/json" id="grasp-report-data">{"mesh":{"indices":"' "$tmp/plan.html" \
