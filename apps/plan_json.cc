@@ -236,6 +236,28 @@ json PoseToJson(const Eigen::Isometry3d& X) {
   return {{"rotation", rotation}, {"translation", Vec(X.translation())}};
 }
 
+namespace {
+
+/// The moving joints of a URDF hand in its fingers' order, each finger's from its root to its
+/// tip, then any moving joint no finger has (tree order): the order a posture is shown in.
+/// The joint maps themselves are JSON objects, whose keys are written sorted.
+json JointOrder(const planner::ArticulatedHand& hand) {
+  std::vector<char> listed(hand.joints.size(), 0);
+  json order = json::array();
+  auto add = [&](int j) {
+    if (hand.joints[static_cast<std::size_t>(j)].moves() && !listed[static_cast<std::size_t>(j)]) {
+      listed[static_cast<std::size_t>(j)] = 1;
+      order.push_back(hand.joints[static_cast<std::size_t>(j)].name);
+    }
+  };
+  for (const planner::Finger& finger : hand.fingers)
+    for (int j : finger.joints) add(j);
+  for (std::size_t j = 0; j < hand.joints.size(); ++j) add(static_cast<int>(j));
+  return order;
+}
+
+}  // namespace
+
 void HandPostureToJson(const planner::ArticulatedHand& hand, const planner::HandPosture& posture, json* o) {
   auto joints = [&](const Eigen::VectorXd& values) {
     json j = json::object();
@@ -312,6 +334,7 @@ json HandToJson(const planner::HandModel& hand) {
     j["urdf"] = hand.articulated->urdf_path;
     j["hand_file"] = hand.articulated->name;
     j["palm_link"] = hand.articulated->links[hand.articulated->palm_link].name;
+    j["joint_order"] = JointOrder(*hand.articulated);
   }
   j["fingers"] = hand.fingers;
   j["tip_radius"] = hand.tip_radius;

@@ -62,6 +62,7 @@ class PlanChecker {
       Array(grasps, list);
       for (std::size_t i = 0; i < grasps.size(); ++i) Grasp(grasps[i], Index(list, i), i, urdf, &joints);
     }
+    if (joints) JointOrder(plan["hand"], *joints);
     const json& recommended = Req(plan, "recommended", "");
     Array(recommended, "recommended");
     for (std::size_t i = 0; i < recommended.size(); ++i) {
@@ -196,7 +197,26 @@ class PlanChecker {
     }
     for (const char* key : {"urdf", "hand_file", "palm_link"})
       if (h.contains(key)) String(h[key], At("hand", key));
+    if (h.contains("joint_order")) {
+      if (!h.contains("urdf")) Fail(source_, "hand.joint_order", "in a plan whose hand is not a URDF hand (hand.urdf)");
+      Strings(h["joint_order"], "hand.joint_order");
+      std::set<std::string> seen;
+      for (const json& name : h["joint_order"])
+        if (!seen.insert(name.get<std::string>()).second)
+          Fail(source_, "hand.joint_order", "names joint '" + name.get<std::string>() + "' twice");
+    }
     return h.contains("urdf");
+  }
+
+  /// hand.joint_order, where the plan has it, names the joints of the grasps' joint maps.
+  void JointOrder(const json& h, const std::set<std::string>& joints) const {
+    if (!h.contains("joint_order")) return;
+    std::set<std::string> order;
+    for (const json& name : h["joint_order"]) order.insert(name.get<std::string>());
+    for (const std::string& name : joints)
+      if (!order.count(name)) Fail(source_, "hand.joint_order", "does not name joint '" + name + "' of the grasps");
+    for (const std::string& name : order)
+      if (!joints.count(name)) Fail(source_, "hand.joint_order", "names joint '" + name + "', which no grasp has");
   }
 
   void Request(const json& r) const {

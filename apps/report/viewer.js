@@ -225,6 +225,23 @@
     showDetails(g, list);
   }
 
+  // A posture's joints in the hand's order (plan.hand.joint_order: each finger root to tip);
+  // JSON keeps an object's keys sorted as strings (joint_1.0, joint_10.0, ...). Older plans
+  // without the order: names compared with their numbers as numbers (joint_2.0 before joint_10.0).
+  function jointOrder(joints) {
+    const order = plan.hand.joint_order;
+    if (order) return order.filter((k) => k in joints);
+    return Object.keys(joints).sort((a, b) => a.localeCompare(b, undefined, {numeric: true}));
+  }
+
+  // A request value as text: a nested object (robustness) as its own "key value" pairs.
+  function requestValue(v) {
+    if (v === null) return '—';
+    if (Array.isArray(v)) return v.map(requestValue).join(' ');
+    if (typeof v === 'object') return '(' + Object.entries(v).map(([k, x]) => k + ' ' + requestValue(x)).join(', ') + ')';
+    return String(v);
+  }
+
   function showDetails(g, list) {
     const d = document.getElementById('details');
     d.innerHTML = '';
@@ -234,12 +251,12 @@
     const lines = [
       'verdict: ' + (g.spin_mode && g.verdict_excluding_spin ? g.verdict_excluding_spin + ' (apart from the spin about the fingers\' line)' : g.verdict),
       'λ_min H^s: ' + fmt(g.frictionless.ranking_value) + ' N/m · λ_min H^r: ' + fmt(g.frictional.ranking_value) + ' N/m',
-      'Ferrari–Canny ε: ' + fmt(g.ferrari_canny_epsilon, 3),
+      'Ferrari–Canny ε' + (plan.hand.friction !== null && plan.hand.friction !== undefined ? ' (μ ' + fmt(plan.hand.friction) + ')' : ' (needs μ)') + ': ' + fmt(g.ferrari_canny_epsilon, 3),
       'normal forces (N): ' + g.normal_forces.map((x) => fmt(x)).join(', ') + ' (grip force ' + fmt(g.grip_force) + ' N)',
       'stable grip-force range (N): ' + (range && range.stable_ranges ? range.stable_ranges.map((r) => '[' + fmt(r.lower) + ', ' + (r.upper === null ? '∞' : fmt(r.upper)) + ']').join(' ') || 'none' : '—') +
         (range && range.optimal_grip_force !== undefined && range.optimal_grip_force !== null ? ', optimum ' + fmt(range.optimal_grip_force) + ' N' : ''),
     ];
-    if (g.joint_positions) lines.push('joints: ' + Object.entries(g.joint_positions).map(([k, v]) => k + ' ' + fmt(v, 3)).join(', '));
+    if (g.joint_positions) lines.push('joints: ' + jointOrder(g.joint_positions).map((k) => k + ' ' + fmt(g.joint_positions[k], 3)).join(', '));
     for (const w of g.warnings || []) lines.push('warning: ' + w);
     for (const line of lines) d.appendChild(el('div', {text: line}));
   }
@@ -309,7 +326,7 @@
     ['mesh', plan.mesh.file + ' · ' + plan.mesh.triangles + ' triangles · ' + fmt(plan.mesh.surface_area * 1e4, 1) + ' cm² · ' +
       (plan.mesh.volume ? fmt(plan.mesh.volume * 1e6, 1) + ' cm³' : 'no volume') + (plan.mesh.watertight ? ' · watertight' : ' · open')],
     ['hand', (plan.hand.urdf ? 'URDF ' + plan.hand.hand_file + ' · ' : '') + plan.hand.fingers + ' fingers · tip radius ' + fmt(plan.hand.tip_radius * 1000, 1) + ' mm · grip ' + fmt(plan.hand.grip_force) + ' N · μ ' + fmt(plan.hand.friction) + (table ? ' · table' : '')],
-    ['request', Object.entries(plan.request).map(([k, v]) => k + ' ' + (v === null ? '—' : v)).join(' · ')],
+    ['request', Object.entries(plan.request).map(([k, v]) => k + ' ' + requestValue(v)).join(' · ')],
     ['reference point, L', plan.reference_point.map((x) => fmt(x * 1000, 1)).join(', ') + ' mm · L ' + fmt(L * 1000, 1) + ' mm'],
     ['candidates', 'ranked ' + s.candidates_ranked + ', stable ' + s.candidates_stable + (s.frictional_ran ? '; with friction ranked ' + s.frictional_candidates_ranked + ', stable ' + s.frictional_candidates_stable : '')],
     ['rejected', rejected.map(([k, v]) => k + ' ' + v).join(' · ') || 'none'],
@@ -379,6 +396,14 @@
         normals: count('normal'), forces: count('force'), links: graspGroup.children.filter((c) => c.name.startsWith('link:')).length});
     }
     report.grasp_checks = checks;
+    // What the summary says (no nested object shown as "[object Object]"), and the joint
+    // names of the first grasp's details in the order shown.
+    report.summary_text = summary.textContent;
+    if (document.querySelectorAll('#grasps tbody tr').length) {
+      document.querySelectorAll('#grasps tbody tr')[0].click();
+      const line = [...document.querySelectorAll('#details div')].map((d) => d.textContent).find((t) => t.startsWith('joints: '));
+      report.joints_shown = line ? line.slice('joints: '.length).split(', ').map((item) => item.split(' ')[0]) : null;
+    }
     // Clicking the second row changes the picture and the values shown.
     const rowsShown = document.querySelectorAll('#grasps tbody tr');
     if (rowsShown.length >= 2) {

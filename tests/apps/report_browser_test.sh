@@ -34,7 +34,9 @@ check_report() {
       and (.table == ($p[0].hand.table != null))
       and .second_row_changes_image == true and .second_row_changes_values == true
       and ([.grasp_checks[] | .fingertips == .contacts and .normals == .contacts and .forces == .contacts] | all)
-      and ([.grasp_checks[] | .links > 0] | all) == ($p[0].hand.urdf != null)' "$tmp/selftest.json" >/dev/null; then
+      and ([.grasp_checks[] | .links > 0] | all) == ($p[0].hand.urdf != null)
+      and (.summary_text | contains("[object") | not) and (.summary_text | contains("robustness (curvature_sigma "))
+      and .joints_shown == $p[0].hand.joint_order' "$tmp/selftest.json" >/dev/null; then
     ok
   else
     fail "$3: $(head -c 600 "$tmp/selftest.json")"
@@ -67,6 +69,14 @@ check_report "$tmp/hand.html" "$tmp/hand.json" "gelatin box, Franka hand"
 bin=$report
 [ "$(run "$tmp/hand.json" --out "$tmp/hand-again.html")" -eq 0 ] && cmp -s "$tmp/hand.html" "$tmp/hand-again.html" \
   && ok || fail "grasp-report with a hand: $(cat "$tmp/err")"
+# The Allegro's 16 joints shown in its fingers' order (index, middle, ring, thumb; each root
+# to tip: joint_0.0 ... joint_15.0), not as JSON sorts them (joint_1.0, joint_10.0, ...).
+bin=$plan
+[ "$(run "$src/meshes/ycb_006_mustard_bottle.obj" --hand "$src/hands/allegro_right/hand.json" --top 2 \
+     -o "$tmp/allegro.json" --report "$tmp/allegro.html")" -eq 0 ] && ok || fail "Allegro report: $(cat "$tmp/err")"
+[ "$(jq -c '.hand.joint_order' "$tmp/allegro.json")" = "$(jq -nc '[range(16) | "joint_\(.).0"]')" ] && ok ||
+  fail "Allegro joint order: $(jq -c '.hand.joint_order' "$tmp/allegro.json")"
+check_report "$tmp/allegro.html" "$tmp/allegro.json" "mustard, Allegro"
 
 # A broken page fails the check: corrupt the embedded mesh, or drop the viewer.
 sed 's/"positions":"\([A-Za-z0-9+/]\{8\}\)/"positions":"!!!!\1/' "$tmp/plan.html" >"$tmp/broken.html"
