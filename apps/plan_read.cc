@@ -39,7 +39,7 @@ class PlanChecker {
                  std::to_string(kPlanSchemaVersion) + " (and plans without the field, which are of it)");
       if (version < 1) Fail(source_, "schema_version", "must be >= 1, got " + std::to_string(version));
     }
-    OneOf(Req(plan, "status", ""), "status", {"success", "no_stable_grasp", "no_grasp", "time_limit", "invalid_mesh"});
+    OneOf(Req(plan, "status", ""), "status", {"success", "no_stable_grasp", "no_grasp", "time_limit", "invalid_mesh", "cancelled"});
     String(Req(plan, "message", ""), "message");
     Strings(Req(plan, "warnings", ""), "warnings");
     Mesh(Req(plan, "mesh", ""));

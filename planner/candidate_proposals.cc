@@ -62,13 +62,14 @@ std::vector<ContactSet> Interleave(const std::vector<std::vector<ContactSet>>& l
 }
 
 Proposals ProposeCandidates(const PlacementContext& ctx, const ProposalSettings& settings,
-                            const std::optional<std::chrono::steady_clock::time_point>& deadline) {
+                            const Deadline& deadline) {
   const HandModel& hand = ctx.hand;
   const NormalLineGrid lines(ctx.sites, VoxelSize(settings.spacing, settings.max_tilt, ctx.L));
   ProposalOptions options;
   options.fingers = hand.fingers;
   options.proposal_tilt = ProposalTilt(settings.max_tilt);
   options.seed = settings.seed;
+  options.deadline = &deadline;
   options.max_proposals = std::max<long>(4L * settings.max_candidates, 20000);
   // Balanced sub-sets that sums are built from (not ranked themselves).
   auto balanced_subsets = [&](int size) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "planner/contact_sets.h"
+#include "planner/deadline.h"
 #include "planner/placement.h"
 
 namespace grasp::planner::internal {
@@ -39,6 +40,6 @@ double VoxelSize(double spacing, double max_tilt, double L);
 /// balanced sub-sets (2 against 1 for three fingers, pairs of pairs for four, a pair and a
 /// triple for five; the sub-sets are balanced with EvaluateProposals()).
 Proposals ProposeCandidates(const PlacementContext& ctx, const ProposalSettings& settings,
-                            const std::optional<std::chrono::steady_clock::time_point>& deadline);
+                            const Deadline& deadline);
 
 }  // namespace grasp::planner::internal

@@ -31,7 +31,7 @@ RankValue Rank(const std::vector<stability::Contact>& contacts, const PlacementC
 }
 
 Evaluation EvaluateProposals(const std::vector<ContactSet>& proposals, const PlacementContext& ctx, long budget,
-                             const std::optional<std::chrono::steady_clock::time_point>& deadline, bool rank,
+                             const Deadline& deadline, bool rank,
                              StiffnessModel model) {
   struct Outcome {
     std::optional<CandidateRejection> rejection;
@@ -48,7 +48,7 @@ Evaluation EvaluateProposals(const std::vector<ContactSet>& proposals, const Pla
       out.budget_reached = true;
       return out;
     }
-    if (deadline && std::chrono::steady_clock::now() > *deadline) {
+    if (deadline.Passed()) {
       out.time_limit_reached = true;
       return out;
     }

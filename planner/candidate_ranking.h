@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "planner/contact_sets.h"
+#include "planner/deadline.h"
 #include "planner/placement.h"
 #include "planner/rejection.h"
 #include "stability/contact.h"
@@ -49,7 +50,7 @@ struct Evaluation {
 /// accepted (taken in proposal order, so the result does not depend on the thread count)
 /// or the deadline passes. With `rank`, each accepted candidate is ranked by `model`.
 Evaluation EvaluateProposals(const std::vector<ContactSet>& proposals, const PlacementContext& ctx, long budget,
-                             const std::optional<std::chrono::steady_clock::time_point>& deadline, bool rank,
+                             const Deadline& deadline, bool rank,
                              StiffnessModel model);
 
 }  // namespace grasp::planner::internal

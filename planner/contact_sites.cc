@@ -117,7 +117,7 @@ std::vector<ContactSite> PrepareContactSites(const std::vector<geometry::Surface
 
 SampledSites SampleContactSites(const ObjectModel& object, const HandModel& hand, double spacing,
                                 std::uint64_t seed, double penetration_tolerance,
-                                const std::optional<std::chrono::steady_clock::time_point>& deadline) {
+                                const Deadline& deadline) {
   const std::vector<geometry::SurfaceSample> points = object.surface_samples(spacing, seed);
   // Fitted while the object was prepared, for the spacing and seed it presampled; else here,
   // a block at a time.
@@ -133,7 +133,7 @@ SampledSites SampleContactSites(const ObjectModel& object, const HandModel& hand
                                        : CurvatureAtSamples(object.mesh(), object.curvature(), block);
     const std::vector<ContactSite> done = PrepareContactSites(block, curvature, tools, hand, penetration_tolerance);
     out.sites.insert(out.sites.end(), done.begin(), done.end());
-    if (deadline && std::chrono::steady_clock::now() > *deadline) {
+    if (deadline.Passed()) {
       out.time_limit_reached = true;
       break;
     }

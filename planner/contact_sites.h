@@ -17,6 +17,7 @@
 #include "geometry/curvature.h"
 #include "geometry/surface_query.h"
 #include "geometry/surface_sampling.h"
+#include "planner/deadline.h"
 #include "planner/hand_model.h"
 #include "planner/object_model.h"
 
@@ -96,6 +97,6 @@ struct SampledSites {
 /// @pre object.plannable().
 SampledSites SampleContactSites(const ObjectModel& object, const HandModel& hand, double spacing,
                                 std::uint64_t seed, double penetration_tolerance,
-                                const std::optional<std::chrono::steady_clock::time_point>& deadline);
+                                const Deadline& deadline);
 
 }  // namespace grasp::planner

@@ -28,6 +28,7 @@ const char* ToString(GraspPlanStatus status) {
     case GraspPlanStatus::kNoGrasp: return "no_grasp";
     case GraspPlanStatus::kTimeLimit: return "time_limit";
     case GraspPlanStatus::kInvalidMesh: return "invalid_mesh";
+    case GraspPlanStatus::kCancelled: return "cancelled";
   }
   return "unknown";
 }
@@ -144,12 +145,13 @@ class ThreadScope {
   int saved_;
 };
 
-/// The one deadline of a plan: request.deadline, or time_limit after the plan starts.
-std::optional<Clock::time_point> Deadline(const GraspPlanRequest& request, Clock::time_point start) {
-  if (request.deadline) return request.deadline;
-  if (request.time_limit > 0)
-    return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit));
-  return std::nullopt;
+/// The one deadline of a plan: request.deadline, or time_limit after the plan starts; and
+/// its cancel flag.
+Deadline PlanDeadline(const GraspPlanRequest& request, Clock::time_point start) {
+  std::optional<Clock::time_point> end = request.deadline;
+  if (!end && request.time_limit > 0)
+    end = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(request.time_limit));
+  return Deadline(end, request.cancel);
 }
 
 /// How far refinement may slide a contact from its site (m): two site spacings, so that
@@ -228,7 +230,7 @@ std::string NoneStable(const GraspPlanResult& result, const HandModel& hand) {
 /// sites' counts, their seconds and the characteristic length. False when the plan ends here
 /// (the deadline passed, or too few sites hold a fingertip): `result` then says why.
 bool SitesStage(const ObjectModel& object, const HandModel& hand, const GraspPlanRequest& request, double spacing,
-                double max_tilt, const std::optional<Clock::time_point>& deadline, SampledSites* sampled,
+                double max_tilt, const Deadline& deadline, SampledSites* sampled,
                 GraspPlanResult* result) {
   GraspPlanStats& stats = result->stats;
   const Clock::time_point t0 = Clock::now();
@@ -304,7 +306,7 @@ std::vector<PlannedGrasp> RankAndSelect(internal::StiffnessModel model, const st
                                         PlanStage rank_stage, PlanStage analyse_stage,
                                         const internal::PlacementContext& ctx, const ObjectModel& object,
                                         const GraspPlanRequest& request, internal::SelectionSettings selection,
-                                        const std::optional<Clock::time_point>& deadline, ListStats list,
+                                        const Deadline& deadline, ListStats list,
                                         GraspPlanStats* stats) {
   if (request.on_stage) request.on_stage(rank_stage);
   Clock::time_point t = Clock::now();
@@ -403,7 +405,7 @@ void SetStatus(const ObjectModel& object, const HandModel& hand, const GraspPlan
 
 /// Plans on a prepared object; `clock_start` and `deadline` are the plan's.
 GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const GraspPlanRequest& request,
-                       Clock::time_point clock_start, const std::optional<Clock::time_point>& deadline,
+                       Clock::time_point clock_start, const Deadline& deadline,
                        std::optional<double> prepare_seconds) {
   GraspPlanResult result;
   GraspPlanStats& stats = result.stats;
@@ -420,7 +422,18 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
     return result;
   }
   NoteObject(object, hand, &result.warnings);
-  if (deadline && Clock::now() > *deadline) {
+  // Cancelled (GraspPlanRequest::cancel): the plan ends at the stage it was in, without grasps.
+  auto cancelled = [&](const char* during) {
+    if (!deadline.Cancelled()) return false;
+    result.grasps.clear();
+    result.frictional_grasps.clear();
+    result.recommended.clear();
+    result.status = GraspPlanStatus::kCancelled;
+    result.message = std::string("cancelled by the caller ") + during;
+    return true;
+  };
+  if (cancelled(prepare_seconds ? "while preparing the mesh" : "before planning")) return finish();
+  if (deadline.Passed()) {
     EndAtTimeLimit(request, object, prepare_seconds ? "while preparing the mesh" : "before planning", &result);
     return finish();
   }
@@ -428,7 +441,8 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
   const double max_tilt = request.max_normal_tilt_deg * M_PI / 180.0;
   const double spacing = SiteSpacing(request, hand, object.report().surface_area);
   SampledSites sampled;
-  if (!SitesStage(object, hand, request, spacing, max_tilt, deadline, &sampled, &result)) return finish();
+  const bool sites_done = SitesStage(object, hand, request, spacing, max_tilt, deadline, &sampled, &result);
+  if (cancelled("while preparing the contact sites") || !sites_done) return finish();
   if (!AddWeight(object, hand, request, &result)) return finish();
 
   // Stage: propose contact sets.
@@ -440,6 +454,7 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
   const internal::Proposals proposals =
       internal::ProposeCandidates(ctx, {spacing, max_tilt, request.max_candidates, request.seed}, deadline);
   stats.seconds.emplace_back(ToString(PlanStage::kGenerate), SecondsSince(t0));
+  if (cancelled("while proposing contact sets")) return finish();
 
   // Stages: rank and analyse, for each stiffness model.
   internal::SelectionSettings selection;
@@ -449,9 +464,11 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
   selection.analysis.characteristic_length = result.characteristic_length;
   selection.analysis.load = result.load;
   selection.analysis.friction = hand.friction;
+  selection.deadline = &deadline;
   result.grasps = RankAndSelect(internal::StiffnessModel::kFrictionless, proposals.frictionless, PlanStage::kRank,
                                 PlanStage::kAnalyse, ctx, object, request, selection, deadline,
                                 {&stats.candidates_ranked, &stats.candidates_stable, &stats.candidates_rejected}, &stats);
+  if (cancelled("while ranking the frictionless candidates")) return finish();
   if (!proposals.frictional.empty()) {
     stats.frictional_ran = true;
     result.frictional_grasps = RankAndSelect(
@@ -459,6 +476,7 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
         PlanStage::kAnalyseFrictional, ctx, object, request, selection, deadline,
         {&stats.frictional_candidates_ranked, &stats.frictional_candidates_stable, &stats.frictional_candidates_rejected},
         &stats);
+    if (cancelled("while ranking the frictional candidates")) return finish();
   }
   if (request.robustness.samples > 0) {
     if (request.on_stage) request.on_stage(PlanStage::kRobustness);
@@ -466,6 +484,7 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
     AddRobustness(request, ctx, object, &result);
     stats.seconds.emplace_back(ToString(PlanStage::kRobustness), SecondsSince(t));
   }
+  if (cancelled("while sampling the robustness")) return finish();
   result.recommended = internal::RecommendedOrder(result.grasps, result.frictional_grasps,
                                                   hand.friction && *hand.friction > 0, selection.min_separation);
   SetStatus(object, hand, request, &result);
@@ -479,7 +498,7 @@ GraspPlanResult PlanGrasps(const ObjectModel& object, const HandModel& hand, con
   ValidateRequest(request);
   const ThreadScope threads(request.threads);
   const Clock::time_point start = Clock::now();
-  return PlanOn(object, hand, request, start, Deadline(request, start), std::nullopt);
+  return PlanOn(object, hand, request, start, PlanDeadline(request, start), std::nullopt);
 }
 
 GraspPlanResult PlanGrasps(const geometry::TriangleMesh& mesh, const HandModel& hand, const GraspPlanRequest& request) {
@@ -497,7 +516,7 @@ GraspPlanResult PlanGrasps(const geometry::TriangleMesh& mesh, const HandModel& 
   };
   options.presample_seed = request.seed;
   const ObjectModel object(mesh, options);
-  return PlanOn(object, hand, request, start, Deadline(request, start), object.prepare_seconds());
+  return PlanOn(object, hand, request, start, PlanDeadline(request, start), object.prepare_seconds());
 }
 
 GraspPlanResult PlanGrasps(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const HandModel& hand,

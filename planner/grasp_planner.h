@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -69,6 +70,11 @@ struct GraspPlanRequest {
   /// caller whose limit covers work before planning (loading the mesh) passes its own end.
   /// This is the one deadline; time_limit only sets it when it is not given.
   std::optional<std::chrono::steady_clock::time_point> deadline;
+  /// When set, the plan stops soon after `*cancel` turns true (from any thread): at the next
+  /// check of its deadline (between blocks of contact sites, proposals and candidates;
+  /// not inside the BVH build or one grasp's analysis), and ends with kCancelled and no
+  /// grasps. The flag must outlive the call. Python's plan() sets it on Ctrl-C.
+  const std::atomic<bool>* cancel{nullptr};
   /// Spacing of the contact sites (m); 0 chooses sqrt(area / target_sites), at least a
   /// quarter of the fingertip radius.
   double site_spacing{0};
@@ -108,6 +114,7 @@ enum class GraspPlanStatus {
   kNoGrasp,          ///< none found; `message` says which stage ran dry.
   kTimeLimit,        ///< the time limit passed before any grasp was found.
   kInvalidMesh,      ///< the mesh cannot be planned on (no area, degenerate).
+  kCancelled,        ///< GraspPlanRequest::cancel was set: the plan stopped early, without grasps.
 };
 const char* ToString(GraspPlanStatus status);
 

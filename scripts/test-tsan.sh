@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # ThreadSanitizer (clang 14) over the tests of concurrent use: host threads (std::thread)
-# planning at once on shared and on separate objects and hands, each with OpenMP inside
-# (concurrent_plans_test), link meshes collided from two threads (clearance_test), and
+# planning at once on shared and on separate objects and hands, each with OpenMP inside, and
+# a plan cancelled from another thread (concurrent_plans_test), link meshes collided from two threads (clearance_test), and
 # the object's tools built in parallel (object_model_test). OpenMP is clang's libomp with
 # Archer (LLVM's OMPT tool that tells TSan about OpenMP's barriers, locks and tasks); without
 # it TSan reports libomp's own synchronisation as races. No suppression file: any report fails

@@ -44,7 +44,8 @@ def plan(target, hand=None, **request):
         each grasp's ranking under perturbed contacts (Grasp.robustness).
     Raises ValueError naming the field for a bad request or hand; TypeError for a target
     that is neither a Mesh nor an Object. Expected outcomes (no grasp, none stable, the
-    time limit) are in Plan.status and Plan.message.
+    time limit) are in Plan.status and Plan.message. Ctrl-C stops a running plan within a
+    block of its work and raises KeyboardInterrupt.
     """
     return Plan(_core.plan_document(target, hand if hand is not None else Hand(), **request))
 

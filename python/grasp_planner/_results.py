@@ -194,7 +194,8 @@ class Plan:
     """A plan: the grasp-plan JSON (docs/grasp-plan.md) with its grasps as Grasp objects.
 
     Attributes:
-        status: "success", "no_stable_grasp", "no_grasp", "time_limit" or "invalid_mesh";
+        status: "success", "no_stable_grasp", "no_grasp", "time_limit", "invalid_mesh" or
+            "cancelled" (a C++ caller's cancel flag; Python's Ctrl-C raises KeyboardInterrupt);
         message: why, when not a success; warnings: list of str.
         grasps: the frictionless grasps, best first; frictional_grasps: with friction.
         recommended: the grasps to execute, in order (both lists; only stable ones).

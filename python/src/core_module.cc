@@ -8,14 +8,19 @@
 #include <pybind11/numpy.h>
 
 #include <Eigen/Core>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <exception>
+#include <functional>
+#include <future>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include "apps/file_io.h"
@@ -204,6 +209,34 @@ grasp::planner::GraspPlanRequest MakeRequest(int top, int candidates, std::optio
   return request;
 }
 
+/// PlanGrasps() as Ctrl-C expects it: the plan runs on a worker thread, without the GIL,
+/// while the calling thread wakes every 20 ms to take the GIL and run Python's signal
+/// handlers (PyErr_CheckSignals: they run only on the main thread). When one raises
+/// (KeyboardInterrupt), the request's cancel flag is set, the plan stops at its next check
+/// (GraspPlanRequest::cancel; the BVH build of a plan from a Mesh is not interrupted), and
+/// the Python exception is raised here. The worker's own exception is rethrown otherwise.
+grasp::planner::GraspPlanResult PlanInterruptibly(std::atomic<bool>* cancel,
+                                                  const std::function<grasp::planner::GraspPlanResult()>& plan) {
+  std::packaged_task<grasp::planner::GraspPlanResult()> task(plan);
+  std::future<grasp::planner::GraspPlanResult> done = task.get_future();
+  bool interrupted = false;
+  {
+    const py::gil_scoped_release release;
+    std::thread worker(std::move(task));
+    while (done.wait_for(std::chrono::milliseconds(20)) != std::future_status::ready) {
+      const py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) {  // the error (KeyboardInterrupt) stays set on this thread
+        interrupted = true;
+        break;
+      }
+    }
+    if (interrupted) cancel->store(true);
+    worker.join();
+  }
+  if (interrupted) throw py::error_already_set();
+  return done.get();
+}
+
 /// Plans on `object` (a Mesh: prepared by the plan, as grasp-plan does; or a prepared
 /// Object) without the GIL, and returns the plan JSON of grasp-plan.
 Document Plan(const py::object& target, const HandModel& hand_in, const grasp::planner::GraspPlanRequest& request,
@@ -223,12 +256,13 @@ Document Plan(const py::object& target, const HandModel& hand_in, const grasp::p
     throw py::type_error("plan: the target must be a Mesh or a prepared Object, not " +
                          py::str(py::type::of(target)).cast<std::string>());
   }
-  grasp::planner::GraspPlanResult result;
-  {
-    const py::gil_scoped_release release;
-    result = model ? grasp::planner::PlanGrasps(*model, hand, request)
-                   : grasp::planner::PlanGrasps(mesh->loaded.mesh, hand, request);
-  }
+  std::atomic<bool> cancel{false};
+  grasp::planner::GraspPlanRequest interruptible = request;
+  interruptible.cancel = &cancel;
+  const grasp::planner::GraspPlanResult result = PlanInterruptibly(&cancel, [&] {
+    return model ? grasp::planner::PlanGrasps(*model, hand, interruptible)
+                 : grasp::planner::PlanGrasps(mesh->loaded.mesh, hand, interruptible);
+  });
   const grasp::io::PlannedMeshInfo info{mesh->file, mesh->units_scale,
                                         static_cast<long>(mesh->loaded.mesh.num_faces()),
                                         mesh->loaded.report.warnings};
@@ -510,7 +544,8 @@ Object(mesh, tip_radius=0.01)
       py::arg("robust_normal_sigma_deg") = grasp::planner::RobustnessSettings{}.normal_sigma_deg,
       py::arg("robust_curvature_sigma") = grasp::planner::RobustnessSettings{}.curvature_sigma,
       py::arg("robust_friction_sigma") = grasp::planner::RobustnessSettings{}.friction_sigma,
-      "PlanGrasps() without the GIL; the plan JSON of grasp-plan as a Document.");
+      "PlanGrasps() without the GIL, stopped by Ctrl-C (KeyboardInterrupt); the plan JSON of grasp-plan as a "
+      "Document.");
 
   m.def(
       "plan_seconds",

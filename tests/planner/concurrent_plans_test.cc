@@ -1,7 +1,10 @@
 // One prepared object serving plans from several host threads at once (std::thread, each
 // with OpenMP inside): the results equal those of the same plans made one after another.
+// And a plan cancelled from another thread (GraspPlanRequest::cancel) stops.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <memory>
 #include <thread>
 #include <vector>
@@ -153,6 +156,41 @@ TEST(ConcurrentPlansTest, HostThreadsLoadingMeshesAndHandsGetWhatALoneLoadGets) 
     }
     EXPECT_EQ(hands[k % 2].max_span, loaded[k].max_span);
   }
+}
+
+TEST(ConcurrentPlansTest, CancelFromAnotherThreadStopsARunningPlan) {
+  // Five fingers on 5000 sites with a budget of 5 million candidates: about 10 million sets
+  // proposed and ranked, some 30 s of work uncancelled, which would end with kSuccess.
+  const ObjectModel object(geometry::LoadMesh(std::string(GRASP_SHARED_MESHES) + "/ycb_006_mustard_bottle.obj").mesh);
+  HandModel hand;
+  hand.fingers = 5;
+  hand.friction = 0.5;
+  GraspPlanRequest request;
+  request.target_sites = 5000;
+  request.max_candidates = 5000000;
+  std::atomic<bool> cancel{true};
+  request.cancel = &cancel;
+  // Set before the call: no stage runs.
+  const GraspPlanResult early = PlanGrasps(object, hand, request);
+  EXPECT_EQ(early.status, GraspPlanStatus::kCancelled);
+  EXPECT_EQ(early.message, "cancelled by the caller before planning");
+  EXPECT_EQ(ToString(early.status), std::string("cancelled"));
+  // Set by another thread while it runs: it ends at a stage, with no grasps.
+  cancel = false;
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    cancel = true;
+  });
+  const GraspPlanResult result = PlanGrasps(object, hand, request);
+  stopper.join();
+  EXPECT_EQ(result.status, GraspPlanStatus::kCancelled) << result.message;
+  EXPECT_EQ(result.message.rfind("cancelled by the caller while ", 0), 0u) << result.message;
+  EXPECT_TRUE(result.grasps.empty() && result.frictional_grasps.empty() && result.recommended.empty());
+  // The same object plans on afterwards.
+  request.cancel = nullptr;
+  request.target_sites = GraspPlanRequest{}.target_sites;
+  request.max_candidates = 2000;
+  EXPECT_TRUE(PlanGrasps(object, hand, request).is_success());
 }
 
 }  // namespace

@@ -27,7 +27,7 @@ geometry::TriangleMesh Sphere(double radius) {
 
 TEST(ContactSitesTest, EverySiteOfASphereHoldsAFingertip) {
   const ObjectModel object(Sphere(0.04));
-  const SampledSites s = SampleContactSites(object, HandModel{}, 0.006, 1, 2e-4, std::nullopt);
+  const SampledSites s = SampleContactSites(object, HandModel{}, 0.006, 1, 2e-4, Deadline{});
   ASSERT_GT(s.sites.size(), 100u);
   EXPECT_EQ(Count(s.sites, SiteRejection::kUsable), static_cast<int>(s.sites.size()));
   for (const ContactSite& site : s.sites) {
@@ -46,7 +46,7 @@ TEST(ContactSitesTest, ATableRejectsTheSitesItsFingersWouldReachInto) {
   const double floor = -0.045;
   hand.table = TablePlane{Vector3d::UnitZ(), floor};
   const ObjectModel object(Sphere(0.04));
-  const SampledSites s = SampleContactSites(object, hand, 0.006, 1, 2e-4, std::nullopt);
+  const SampledSites s = SampleContactSites(object, hand, 0.006, 1, 2e-4, Deadline{});
   int tilted = 0;
   for (const ContactSite& site : s.sites) {
     const Vector3d centre = hand.FingertipCentre(site.p_OC, site.nhat_C);
@@ -84,7 +84,7 @@ TEST(ContactSitesTest, AConcavityTighterThanTheTipIsRejected) {
   HandModel big;
   big.tip_radius = 0.03;
   big.max_span = 0.5;
-  const SampledSites s = SampleContactSites(object, big, 0.006, 1, 2e-4, std::nullopt);
+  const SampledSites s = SampleContactSites(object, big, 0.006, 1, 2e-4, Deadline{});
   int inner = 0;
   for (const ContactSite& site : s.sites) {
     const double rho = std::hypot(site.p_OC.x(), site.p_OC.y());
@@ -94,13 +94,13 @@ TEST(ContactSitesTest, AConcavityTighterThanTheTipIsRejected) {
     }
   }
   EXPECT_GT(inner, 10);
-  const SampledSites small = SampleContactSites(object, HandModel{}, 0.006, 1, 2e-4, std::nullopt);
+  const SampledSites small = SampleContactSites(object, HandModel{}, 0.006, 1, 2e-4, Deadline{});
   EXPECT_EQ(Count(small.sites, SiteRejection::kTighterConcavity), 0);
 }
 
 TEST(ContactSitesTest, APastDeadlineStopsAfterTheFirstBlock) {
   const ObjectModel object(Sphere(0.04));
-  const SampledSites s = SampleContactSites(object, HandModel{}, 0.002, 1, 2e-4, std::chrono::steady_clock::now());
+  const SampledSites s = SampleContactSites(object, HandModel{}, 0.002, 1, 2e-4, Deadline(std::chrono::steady_clock::now(), nullptr));
   EXPECT_TRUE(s.time_limit_reached);
   EXPECT_EQ(s.sites.size(), 256u);
 }
