@@ -25,14 +25,18 @@ target_include_directories(grasp_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DI
                                            $<INSTALL_INTERFACE:include/grasp_planner> $<INSTALL_INTERFACE:include>)
 set_target_properties(grasp_io PROPERTIES EXPORT_NAME io)
 target_link_libraries(grasp_io PUBLIC grasp::planner grasp::stability grasp::geometry nlohmann_json::nlohmann_json)
-# The tools' own plumbing (shared flags, grasp-bench's table and runner): not installed.
-add_library(grasp_tools STATIC plan_options.cc bench_table.cc bench_dataset.cc bench_runner.cc isolated_import.cc)
+# The tools' own plumbing (shared flags, the child-process import): not installed.
+add_library(grasp_tools STATIC plan_options.cc isolated_import.cc)
 add_library(grasp::tools ALIAS grasp_tools)
 target_link_libraries(grasp_tools PUBLIC grasp::io CLI11::CLI11)
 # The trials' set-up shared by grasp-sim and grasp-bench --simulate (Bullet, via grasp::trial).
 add_library(grasp_trial_setup STATIC trial_setup.cc)
 target_link_libraries(grasp_trial_setup PUBLIC grasp::io grasp::trial PRIVATE OpenMP::OpenMP_CXX)
-target_link_libraries(grasp_tools PUBLIC grasp_trial_setup)
+# grasp-bench's dataset, table and runner (with the trials). Apart from grasp::tools so that
+# grasp-plan, the other tools and the Python module compile neither them nor the trials:
+# scripts/demo.sh builds grasp-plan alone.
+add_library(grasp_bench_tools STATIC bench_table.cc bench_dataset.cc bench_runner.cc)
+target_link_libraries(grasp_bench_tools PUBLIC grasp_tools grasp_trial_setup)
 # assimp's assert handler, replaced in each executable that links this (assimp_assert.cc).
 add_library(grasp_assimp_assert OBJECT assimp_assert.cc)
 # The heap policy of a planning process (process_heap.h), for executables only.
@@ -55,7 +59,7 @@ add_executable(grasp-report grasp_report_main.cc)
 target_link_libraries(grasp-report PRIVATE grasp::tools grasp_assimp_assert)
 
 add_executable(grasp-bench grasp_bench_main.cc)
-target_link_libraries(grasp-bench PRIVATE grasp::tools grasp_assimp_assert grasp_process_heap grasp_omp_wait_policy)
+target_link_libraries(grasp-bench PRIVATE grasp_bench_tools grasp_assimp_assert grasp_process_heap grasp_omp_wait_policy)
 
 add_executable(grasp-sim grasp_sim_main.cc)
-target_link_libraries(grasp-sim PRIVATE grasp::tools grasp::trial grasp_assimp_assert OpenMP::OpenMP_CXX)
+target_link_libraries(grasp-sim PRIVATE grasp::tools grasp_trial_setup grasp_assimp_assert OpenMP::OpenMP_CXX)

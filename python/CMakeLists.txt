@@ -29,4 +29,9 @@ if(GRASP_BUILD_TESTS)
   set_tests_properties(python_tests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};GRASP_SOURCE_DIR=${PROJECT_SOURCE_DIR};GRASP_BUILD_DIR=${PROJECT_BINARY_DIR}"
     TIMEOUT 900)
+  # `pip install .` into a fresh venv, and `pip uninstall` (pyproject.toml, setup.py).
+  add_test(NAME pip_install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/pip_install_test.sh ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR} $<TARGET_FILE:grasp-plan>)
+  set_tests_properties(pip_install PROPERTIES TIMEOUT 600)
 endif()

@@ -8,7 +8,7 @@ target_link_libraries(grasp_test_support PUBLIC grasp::stability)
 
 function(grasp_add_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE grasp_test_support grasp::tools GTest::gtest_main GTest::gmock)
+  target_link_libraries(${name} PRIVATE grasp_test_support grasp_bench_tools GTest::gtest_main GTest::gmock)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
