@@ -78,6 +78,7 @@ const char* ToString(stability::OptimumLocation location) {
     case stability::OptimumLocation::kInterior: return "interior";
     case stability::OptimumLocation::kVanishingForce: return "vanishing_force";
     case stability::OptimumLocation::kSearchLimit: return "search_limit";
+    case stability::OptimumLocation::kHandLimit: return "hand_limit";
   }
   return "interior";
 }
@@ -94,6 +95,9 @@ json GripToJson(const stability::ModelAnalysis& m) {
                          {"upper_scale", in.upper_bounded ? json(in.upper) : json(nullptr)}});
   }
   json j = {{"stable_ranges", intervals}};
+  // The hand's largest force, where it bounded the scan: the mean normal force then, and its scale.
+  j["hand_limit"] = grip.hand_limit_scale ? json(m.GripForceAt(*grip.hand_limit_scale)) : json(nullptr);
+  j["hand_limit_scale"] = grip.hand_limit_scale ? json(*grip.hand_limit_scale) : json(nullptr);
   if (grip.optimal_scale) {
     j["optimal_grip_force"] = m.GripForceAt(*grip.optimal_scale);
     j["optimal_scale"] = *grip.optimal_scale;
@@ -196,7 +200,9 @@ void FormatModel(std::ostringstream& out, const char* title, const stability::Mo
           << Num(m.grip.optimal_ranking_value) << " N/m"
           << (m.grip.optimum_location == stability::OptimumLocation::kSearchLimit
                   ? ", still rising at the top of the search"
-                  : "")
+                  : m.grip.optimum_location == stability::OptimumLocation::kHandLimit
+                        ? ", still rising at the hand's largest force"
+                        : "")
           << ")\n";
     }
   }
@@ -215,7 +221,8 @@ GraspInput ParseGraspJson(const std::string& text, const std::string& source) {
   }
   if (!root.is_object()) Fail(source, "", "expected a JSON object at the top, got " + TypeName(root));
   CheckKeys(root,
-            {"reference_point", "contacts", "characteristic_length", "external_load", "friction", "name", "comment"},
+            {"reference_point", "contacts", "characteristic_length", "external_load", "friction", "max_normal_force",
+             "name", "comment"},
             source, "");
   GraspInput g;
   if (root.contains("reference_point")) {
@@ -240,6 +247,11 @@ GraspInput ParseGraspJson(const std::string& text, const std::string& source) {
     const double mu = ReadNumber(root["friction"], source, "friction");
     if (!(mu >= 0.0)) Fail(source, "friction", "must be >= 0");
     g.friction = mu;
+  }
+  if (root.contains("max_normal_force")) {
+    const double f = ReadNumber(root["max_normal_force"], source, "max_normal_force");
+    if (!(f > 0.0)) Fail(source, "max_normal_force", "must be > 0 (N)");
+    g.max_normal_force = f;
   }
   for (const char* key : {"name", "comment"}) {
     if (root.contains(key) && !root[key].is_string()) {
@@ -270,6 +282,7 @@ stability::GraspAnalysisOptions AnalysisOptionsOf(const GraspInput& grasp) {
   options.characteristic_length = grasp.characteristic_length;
   options.load = grasp.external_load;
   options.friction = grasp.friction;
+  options.max_normal_force = grasp.max_normal_force;
   return options;
 }
 

@@ -21,6 +21,9 @@ struct GraspInput {
   std::optional<double> characteristic_length;                ///< m.
   std::optional<stability::ExternalLoad> external_load;       ///< `external_load`: N, m, in O.
   std::optional<double> friction;  ///< `friction` μ ≥ 0: the cones of the load capacity.
+  /// `max_normal_force` (N, > 0): the hand's largest force per contact, where the grip-force
+  /// scan stops (GraspAnalysisOptions::max_normal_force); a plan's grasps carry it.
+  std::optional<double> max_normal_force;
 };
 
 /// Parses a grasp file's text. Strict: unknown keys, wrong types, missing fields and

@@ -417,6 +417,9 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
       o["normal_forces"] = normal_forces;
       o["normal_tilt_deg"] = g.tilt_deg;
       o["site_indices"] = g.sites;
+      // The hand's largest force per contact, where the grip-force scan stopped: a grasp-file
+      // field, so that the grasp fed to grasp-stability scans the same range.
+      if (std::isfinite(hand.finger_force_limit())) o["max_normal_force"] = hand.finger_force_limit();
       // With a weight: the grasp file's fields (fed back to grasp-stability), and how much of
       // the weight the list's forces carry (normal forces for grasps, the cones for frictional).
       if (result.load) {

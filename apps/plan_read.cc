@@ -280,7 +280,7 @@ class PlanChecker {
     for (const char* key : {"optimal_grip_force", "optimal_scale", "optimal_ranking_value"})
       NumberOrNull(Req(range, key, at), At(at, key));
     const json& where = Req(range, "optimum_location", at);
-    if (!where.is_null()) OneOf(where, At(at, "optimum_location"), {"interior", "vanishing_force", "search_limit"});
+    if (!where.is_null()) OneOf(where, At(at, "optimum_location"), {"interior", "vanishing_force", "search_limit", "hand_limit"});
   }
 
   /// One grasp of a list: index `i` (its rank is i + 1).
@@ -340,6 +340,7 @@ class PlanChecker {
       Vector(Req(load, "point", At(path, "external_load")), At(path, "external_load.point"), 3);
     }
     if (g.contains("friction")) NonNegative(g["friction"], At(path, "friction"));
+    if (g.contains("max_normal_force")) Positive(g["max_normal_force"], At(path, "max_normal_force"));
     Posture(g, path, n, urdf, joints);
     if (g.contains("simulation")) {
       const json& s = g["simulation"];

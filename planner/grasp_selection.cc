@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "planner/articulated_hand.h"
 #include "planner/hand_posing.h"
 #include "stability/grasp_quality.h"
 
@@ -91,6 +92,27 @@ Placed PlaceExactly(const ContactSet& set, const PlacementContext& ctx, const Ob
   }
   p.rank = Rank(p.placement.contacts, ctx, settings.model);
   return p;
+}
+
+}  // namespace
+
+namespace {
+
+/// The analysis options of one grasp: for a posed URDF hand without a weight, the force scale
+/// bounded by its joints' effort limits (the torques τ = Jᵀ f scale with the forces, so
+/// |s τ_j| ≤ effort_j); with a weight the torques of the load's share stay, and only the
+/// hand's max_grip_force bounds the scan (not yet the efforts).
+stability::GraspAnalysisOptions AnalysisOptionsFor(const PlannedGrasp& g, const PlacementContext& ctx,
+                                                   stability::GraspAnalysisOptions options) {
+  if (!g.hand_posture || !ctx.hand.articulated || options.load) return options;
+  const ArticulatedHand& hand = *ctx.hand.articulated;
+  double scale = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < hand.joints.size(); ++j) {
+    const double tau = std::abs(g.hand_posture->joint_torques[static_cast<Eigen::Index>(j)]);
+    if (hand.joints[j].effort > 0 && tau > 0) scale = std::min(scale, hand.joints[j].effort / tau);
+  }
+  if (std::isfinite(scale)) options.max_force_scale = scale;
+  return options;
 }
 
 }  // namespace
@@ -216,7 +238,7 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
   for (long i = 0; i < n; ++i) {
     try {
       PlannedGrasp& g = out.grasps[i];
-      g.analysis = stability::AnalyzeGrasp(g.contacts, ctx.p_ref, settings.analysis);
+      g.analysis = stability::AnalyzeGrasp(g.contacts, ctx.p_ref, AnalysisOptionsFor(g, ctx, settings.analysis));
       g.ranking_value = settings.model == StiffnessModel::kFrictional ? g.analysis.frictional.ranking_value
                                                                       : g.analysis.frictionless.ranking_value;
       if (ctx.hand.friction)

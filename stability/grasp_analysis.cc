@@ -12,8 +12,25 @@ namespace {
 
 using Eigen::Vector3d;
 
-ModelAnalysis AnalyzeModel(const ForceScaledStiffness& H, double L,
-                           const std::optional<Vector6d>& spin, const GraspAnalysisOptions& options) {
+/// The largest force scale s at which every contact presses at most `max_normal` (N). At
+/// scale s the forces are f0_i + s f1_i: with a load the load share and the internal share
+/// (`split`), without one 0 and the given forces; each normal force -n̂·f is linear in s.
+/// +∞ when no normal force grows with s; 0 when one exceeds the bound already at s = 0.
+double HandLimitScale(const std::vector<Contact>& contacts, const std::optional<ForceSplit>& split,
+                      double max_normal) {
+  double limit = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    const Vector3d& nhat = contacts[i].nhat_C;
+    const double n0 = split ? -split->load_share[i].dot(nhat) : 0.0;
+    const double n1 = split ? -split->internal[i].dot(nhat) : -contacts[i].f_C.dot(nhat);
+    if (n0 > max_normal) return 0.0;
+    if (n1 > 0) limit = std::min(limit, (max_normal - n0) / n1);
+  }
+  return limit;
+}
+
+ModelAnalysis AnalyzeModel(const ForceScaledStiffness& H, double L, const std::optional<Vector6d>& spin,
+                           const GraspAnalysisOptions& options, std::optional<double> hand_limit_scale) {
   ModelAnalysis m;
   m.defined = true;
   const bool slip_ok = H.SlipConditionHolds(1.0);
@@ -30,7 +47,17 @@ ModelAnalysis AnalyzeModel(const ForceScaledStiffness& H, double L,
   m.stable_excluding_spin = slip_ok && m.hessian_finite && m.modes.ranked_modes_positive_definite;
   m.ranking_value = (slip_ok && m.hessian_finite) ? m.modes.ranking_value
                                                   : -std::numeric_limits<double>::infinity();
-  if (options.analyze_grip_force) m.grip = AnalyzeForceScale(H, L, spin, options.force_search);
+  if (!options.analyze_grip_force) return m;
+  ForceScaleSearch search = options.force_search;
+  const bool hand_bounds = hand_limit_scale && *hand_limit_scale < search.max_scale;
+  if (hand_bounds) search.max_scale = *hand_limit_scale;
+  m.grip = AnalyzeForceScale(H, L, spin, search);
+  if (hand_bounds) {
+    m.grip.hand_limit_scale = *hand_limit_scale;
+    // A range still stable at the top ends at the hand's limit, not at the search's.
+    if (!m.grip.stable.empty() && !m.grip.stable.back().upper_bounded) m.grip.stable.back().upper_bounded = true;
+    if (m.grip.optimum_location == OptimumLocation::kSearchLimit) m.grip.optimum_location = OptimumLocation::kHandLimit;
+  }
   return m;
 }
 
@@ -135,7 +162,14 @@ GraspAnalysis AnalyzeGrasp(const std::vector<Contact>& contacts, const Vector3d&
     for (std::size_t i = 0; i < g.slip.size(); ++i) {
       if (!g.slip[i].holds) g.slip_unstable_contacts.push_back(static_cast<int>(i));
     }
-    g.frictionless = AnalyzeModel(Hs, L, g.spin_mode, options);
+    std::optional<double> limit;
+    if (options.max_normal_force) {
+      std::optional<ForceSplit> split;
+      if (options.load) split = SplitContactForces(contacts, *options.load, p_ref, true);
+      limit = HandLimitScale(contacts, split, *options.max_normal_force);
+    }
+    if (options.max_force_scale) limit = std::min(limit.value_or(*options.max_force_scale), *options.max_force_scale);
+    g.frictionless = AnalyzeModel(Hs, L, g.spin_mode, options, limit);
     SetGripScale(contacts, p_ref, options, g.grip_force, true, &g.frictionless);
     if (options.load) {
       g.load_capacity_frictionless = CalcLoadCapacity(contacts, *options.load, p_ref, std::nullopt, true);
@@ -150,7 +184,14 @@ GraspAnalysis AnalyzeGrasp(const std::vector<Contact>& contacts, const Vector3d&
   }
 
   // Rolling model, Eq. 23.
-  g.frictional = AnalyzeModel(MakeRollingStiffness(contacts, p_ref, options.load), L, g.spin_mode, options);
+  std::optional<double> limit;
+  if (options.max_normal_force) {
+    std::optional<ForceSplit> split;
+    if (options.load) split = SplitContactForces(contacts, *options.load, p_ref, false);
+    limit = HandLimitScale(contacts, split, *options.max_normal_force);
+  }
+  if (options.max_force_scale) limit = std::min(limit.value_or(*options.max_force_scale), *options.max_force_scale);
+  g.frictional = AnalyzeModel(MakeRollingStiffness(contacts, p_ref, options.load), L, g.spin_mode, options, limit);
   SetGripScale(contacts, p_ref, options, g.grip_force, false, &g.frictional);
   if (options.load) {
     g.load_capacity_frictional = CalcLoadCapacity(contacts, *options.load, p_ref, options.friction, false);

@@ -32,6 +32,15 @@ struct GraspAnalysisOptions {
   std::optional<double> friction;
   bool analyze_grip_force{true};
   ForceScaleSearch force_search;
+  /// The largest normal force one contact can press with (N; a hand's max_grip_force): the
+  /// grip-force scan stops at the scale where the first contact reaches it
+  /// (ForceScaleAnalysis::hand_limit_scale), so the ranges and the optimum are forces the
+  /// hand can apply. None: the search's own top (10⁶ × the given forces).
+  std::optional<double> max_normal_force;
+  /// A bound on the force scale itself from the caller (e.g. a real hand's joint efforts:
+  /// every |τ_j(s)| = s |τ_j| ≤ effort_j without a load); the scan stops at the smaller of it
+  /// and max_normal_force's scale.
+  std::optional<double> max_force_scale;
 };
 
 enum class Verdict {

@@ -32,6 +32,7 @@ enum class OptimumLocation {
   kInterior,         ///< a true maximum inside the stable range.
   kVanishingForce,   ///< at the bottom of the search: stiffest as the force tends to zero.
   kSearchLimit,      ///< at the top of the search: still rising.
+  kHandLimit,        ///< at the hand's largest force (the search's top there): still rising.
 };
 
 /// The result for one model (frictionless H^s or rolling H^r).
@@ -41,6 +42,10 @@ struct ForceScaleAnalysis {
   std::optional<double> optimal_scale;
   double optimal_ranking_value{0};  ///< λ_min(H_L(s*)) (N/m).
   OptimumLocation optimum_location{OptimumLocation::kInterior};
+  /// The largest scale the hand can press with (GraspAnalysisOptions::max_normal_force), when
+  /// it bounded the search: the stable ranges and the optimum lie at or below it, and a range
+  /// that reaches it ends there (upper_bounded).
+  std::optional<double> hand_limit_scale;
 };
 
 /// Scans the force scale of a stiffness model (see ForceScaledStiffness) with the

@@ -100,7 +100,7 @@ def _checked(name, value, n, width):
 def analyze_grasp(contacts=None, *, reference_point=None, characteristic_length=None, positions=None,
                   normals=None, principal_directions=None, curvatures=None, forces=None, stiffness=None,
                   stiffness_matrices=None, fingertip_curvature=None, external_load=None, friction=None,
-                  grip_force_range=True):
+                  max_normal_force=None, grip_force_range=True):
     """The stability analysis of a grasp, both models (what grasp-stability --json does).
 
     Give the contacts either as `contacts` (a list of dicts in the grasp-file schema,
@@ -112,7 +112,9 @@ def analyze_grasp(contacts=None, *, reference_point=None, characteristic_length=
         [k_n, k_1, k_2] N/m, or stiffness_matrices (n, 3, 3) or (3, 3) coupled fingertip
         stiffness in the object frame (N/m); forces (n, 3) N, pushing (force · normal ≤ 0).
     external_load: {"force": (3,) N, "point": (3,) m} a constant load (the object's weight at
-    its centre of mass); friction: μ for its load capacity (docs/grasp-format.md).
+    its centre of mass); friction: μ for its load capacity (docs/grasp-format.md);
+    max_normal_force: the hand's largest force per contact (N), where the grip-force scan
+    stops (a plan's grasps carry their hand's).
     reference_point (3,) m: the point the Hessians are about; default the origin (with a
     warning, as grasp-stability). characteristic_length: L (m) of the ranking value.
     grip_force_range: also scan the stable range of the grip force.
@@ -165,6 +167,8 @@ def analyze_grasp(contacts=None, *, reference_point=None, characteristic_length=
                                   for k, v in dict(external_load).items()}
     if friction is not None:
         grasp["friction"] = float(friction)
+    if max_normal_force is not None:
+        grasp["max_normal_force"] = float(max_normal_force)
     try:
         text = _json.dumps(grasp, allow_nan=False, default=_json_default)
     except ValueError:

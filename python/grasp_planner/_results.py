@@ -172,7 +172,7 @@ class Grasp:
         what analyze_grasp() and grasp-stability take."""
         grasp = {"contacts": self.data["contacts"], "reference_point": self.data["reference_point"],
                  "characteristic_length": self.characteristic_length}
-        for key in ("external_load", "friction"):
+        for key in ("external_load", "friction", "max_normal_force"):
             if self.data.get(key) is not None:
                 grasp[key] = self.data[key]
         return grasp

@@ -101,7 +101,8 @@ def test_analyze_grasp_equals_grasp_stability(tmp_path, mustard):
                                   forces=g.forces, stiffness=g.stiffness,
                                   stiffness_matrices=None if g.stiffness is not None else g.stiffness_matrices,
                                   fingertip_curvature=g.fingertip_curvatures, reference_point=g.reference_point,
-                                  characteristic_length=g.characteristic_length)
+                                  characteristic_length=g.characteristic_length,
+                                  max_normal_force=g.data["max_normal_force"])
         assert arrays.to_json() == cli
         # and agree with what the plan reported
         np.testing.assert_array_equal(arrays.frictionless.hessian if g.list == "grasps" else arrays.frictional.hessian,

@@ -25,7 +25,7 @@ fi
 
 # Every reported grasp, fed back to grasp-stability, gives the same numbers.
 for k in 0 4; do
-  jq ".grasps[$k] | {reference_point, characteristic_length, contacts}" "$tmp/plan.json" >"$tmp/g$k.json"
+  jq ".grasps[$k] | {reference_point, characteristic_length, contacts, max_normal_force}" "$tmp/plan.json" >"$tmp/g$k.json"
   if "$stability" --json "$tmp/g$k.json" >"$tmp/s$k.json" 2>"$tmp/err" \
      && jq -e --slurpfile s "$tmp/s$k.json" \
         ".grasps[$k] as \$g | \$s[0] as \$t | (\$g.frictionless.hessian == \$t.frictionless.hessian)
@@ -163,6 +163,33 @@ for bad in "--mass -1|request.mass = -1" "--mass 1 --density 500|excludes" "--gr
     fail "bad load flags ${bad%%|*}: $(cat "$tmp/err")"
   fi
 done
+
+# The grip-force scan stops where a finger reaches the hand's largest force (issue 37): at
+# hand_limit_scale the largest normal force, recomputed from the contacts (-f . n times the
+# scale; no weight), is max_grip_force (20 N), and every stable range and optimum lies within.
+if jq -e '[.grasps[] | .max_normal_force as $max | .frictionless.force_range as $r
+           | ([.contacts[] | -(.force[0]*.normal[0] + .force[1]*.normal[1] + .force[2]*.normal[2])] | max) as $peak
+           | ($max == 20) and (($peak * $r.hand_limit_scale - $max) | fabs < 1e-9)
+             and ([$r.stable_ranges[] | .upper != null and .upper <= $r.hand_limit + 1e-9] | all)
+             and ($r.optimal_grip_force == null or $r.optimal_grip_force <= $r.hand_limit + 1e-9)] | all' \
+     "$tmp/plan.json" >/dev/null; then
+  ok
+else
+  fail "force ranges within the hand: $(jq -c '.grasps[0].frictionless.force_range | del(.stable_ranges)' "$tmp/plan.json")"
+fi
+
+# A URDF hand's scan stops at its joints' effort limits: the Franka hand's fingers are prismatic
+# with effort 100 N (its URDF); at hand_limit_scale the larger planned joint force, scaled, is
+# 100 N, and the optimum lies within (the issue saw "best grip" 10 342 N).
+if [ "$(run "$src/../shared/meshes/ycb_009_gelatin_box.obj" --hand "$src/hands/franka_hand/hand.json" --friction 0.5 \
+        --top 3 -o "$tmp/franka.json")" -eq 0 ] \
+   && jq -e '[.frictional_grasps[] | .frictional.force_range as $r | ([.joint_torques[] | fabs] | max) as $tau
+              | (($r.hand_limit_scale * $tau - 100) | fabs < 1e-6) and $r.optimal_grip_force <= $r.hand_limit + 1e-9]
+             | length == 3 and all' "$tmp/franka.json" >/dev/null; then
+  ok
+else
+  fail "Franka scan within its efforts: $(jq -c '[.frictional_grasps[] | .frictional.force_range | del(.stable_ranges)]' "$tmp/franka.json" 2>&1)"
+fi
 
 # A hand's largest finger force (issue 34). A 1000-tonne mustard bottle with the default 5 N
 # grip is no stable grasp, naming the weight and the least finger force a contact set needed,
