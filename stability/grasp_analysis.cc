@@ -29,6 +29,21 @@ double HandLimitScale(const std::vector<Contact>& contacts, const std::optional<
   return limit;
 }
 
+/// Where a model's grip-force scan stops for the hand: the smaller of max_normal_force's scale
+/// (HandLimitScale(), with the model's split of a load: normal forces only for H^s) and the
+/// caller's max_force_scale; none without either.
+std::optional<double> ScanLimit(const std::vector<Contact>& contacts, const Vector3d& p_ref,
+                                const GraspAnalysisOptions& options, bool normal_only) {
+  std::optional<double> limit = options.max_force_scale;
+  if (options.max_normal_force) {
+    std::optional<ForceSplit> split;
+    if (options.load) split = SplitContactForces(contacts, *options.load, p_ref, normal_only);
+    const double by_force = HandLimitScale(contacts, split, *options.max_normal_force);
+    limit = std::min(limit.value_or(by_force), by_force);
+  }
+  return limit;
+}
+
 ModelAnalysis AnalyzeModel(const ForceScaledStiffness& H, double L, const std::optional<Vector6d>& spin,
                            const GraspAnalysisOptions& options, std::optional<double> hand_limit_scale) {
   ModelAnalysis m;
@@ -162,14 +177,7 @@ GraspAnalysis AnalyzeGrasp(const std::vector<Contact>& contacts, const Vector3d&
     for (std::size_t i = 0; i < g.slip.size(); ++i) {
       if (!g.slip[i].holds) g.slip_unstable_contacts.push_back(static_cast<int>(i));
     }
-    std::optional<double> limit;
-    if (options.max_normal_force) {
-      std::optional<ForceSplit> split;
-      if (options.load) split = SplitContactForces(contacts, *options.load, p_ref, true);
-      limit = HandLimitScale(contacts, split, *options.max_normal_force);
-    }
-    if (options.max_force_scale) limit = std::min(limit.value_or(*options.max_force_scale), *options.max_force_scale);
-    g.frictionless = AnalyzeModel(Hs, L, g.spin_mode, options, limit);
+    g.frictionless = AnalyzeModel(Hs, L, g.spin_mode, options, ScanLimit(contacts, p_ref, options, true));
     SetGripScale(contacts, p_ref, options, g.grip_force, true, &g.frictionless);
     if (options.load) {
       g.load_capacity_frictionless = CalcLoadCapacity(contacts, *options.load, p_ref, std::nullopt, true);
@@ -184,14 +192,8 @@ GraspAnalysis AnalyzeGrasp(const std::vector<Contact>& contacts, const Vector3d&
   }
 
   // Rolling model, Eq. 23.
-  std::optional<double> limit;
-  if (options.max_normal_force) {
-    std::optional<ForceSplit> split;
-    if (options.load) split = SplitContactForces(contacts, *options.load, p_ref, false);
-    limit = HandLimitScale(contacts, split, *options.max_normal_force);
-  }
-  if (options.max_force_scale) limit = std::min(limit.value_or(*options.max_force_scale), *options.max_force_scale);
-  g.frictional = AnalyzeModel(MakeRollingStiffness(contacts, p_ref, options.load), L, g.spin_mode, options, limit);
+  g.frictional = AnalyzeModel(MakeRollingStiffness(contacts, p_ref, options.load), L, g.spin_mode, options,
+                              ScanLimit(contacts, p_ref, options, false));
   SetGripScale(contacts, p_ref, options, g.grip_force, false, &g.frictional);
   if (options.load) {
     g.load_capacity_frictional = CalcLoadCapacity(contacts, *options.load, p_ref, options.friction, false);
