@@ -83,6 +83,8 @@ Proposals ProposeCandidates(const PlacementContext& ctx, const ProposalSettings&
   // Moved in, not listed in braces: an initializer list would copy the largest list.
   std::vector<std::vector<ContactSet>> families;
   families.push_back(ProposeConcurrentSets(ctx.sites, lines, hand, options));
+  // Cancelled (GraspPlanRequest::cancel): the plan ends after this stage; skip the rest.
+  if (deadline.Cancelled()) return {};
   if (hand.fingers >= 3) {
     const std::vector<ContactSet> pairs = balanced_subsets(2);
     if (hand.fingers == 3) families.push_back(MergeParallelPairs(ctx.sites, pairs, hand, settings.spacing, options));
@@ -94,6 +96,7 @@ Proposals ProposeCandidates(const PlacementContext& ctx, const ProposalSettings&
     }
     if (hand.fingers == 5) families.push_back(CombineSets(ctx.sites, pairs, balanced_subsets(3), hand, options));
   }
+  if (deadline.Cancelled()) return {};
   Proposals out;
   out.frictionless = Interleave(families);
   if (hand.friction && *hand.friction > 0) {
@@ -102,6 +105,7 @@ Proposals ProposeCandidates(const PlacementContext& ctx, const ProposalSettings&
     loose.seed = settings.seed + 17;
     std::vector<std::vector<ContactSet>> lists;
     lists.push_back(ProposeConcurrentSets(ctx.sites, lines, hand, loose));
+    if (deadline.Cancelled()) return {};
     lists.push_back(out.frictionless);
     out.frictional = Interleave(lists);
   }

@@ -273,6 +273,7 @@ std::vector<ContactSet> ProposeConcurrentSets(const std::vector<ContactSite>& si
     };
     recurse(recurse, 0, 0);
   }
+  if (options.deadline && options.deadline->Cancelled()) return {};  // (the plan ends: nothing to sort)
   // One allocation (growing it cell by cell copied and faulted in fresh pages several times).
   sets = JoinUpTo(per_cell_sets, total_limit);
   SortUniqueShuffle(&sets, options.max_proposals, options.seed + 1);
@@ -320,6 +321,7 @@ std::vector<ContactSet> CombineSets(const std::vector<ContactSite>& sites, const
       if (!(same && i == j)) try_combine(first[i], second[j]);
     }
   }
+  if (cancelled()) return {};
   SortUniqueShuffle(&sets, options.max_proposals, options.seed + 3);
   return sets;
 }
