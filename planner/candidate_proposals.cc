@@ -69,7 +69,7 @@ Proposals ProposeCandidates(const PlacementContext& ctx, const ProposalSettings&
   options.fingers = hand.fingers;
   options.proposal_tilt = ProposalTilt(settings.max_tilt);
   options.seed = settings.seed;
-  options.deadline = &deadline;
+  options.deadline = deadline;
   options.max_proposals = std::max<long>(4L * settings.max_candidates, 20000);
   // Balanced sub-sets that sums are built from (not ranked themselves).
   auto balanced_subsets = [&](int size) {

@@ -230,7 +230,7 @@ std::vector<ContactSet> ProposeConcurrentSets(const std::vector<ContactSite>& si
   std::vector<std::vector<ContactSet>> per_cell_sets(cells.size());
 #pragma omp parallel for schedule(dynamic, 4)
   for (std::size_t c = 0; c < cells.size(); ++c) {
-    if (options.deadline && options.deadline->Cancelled()) continue;
+    if (options.deadline.Cancelled()) continue;
     const std::vector<int>& all_lines = cells[c];
     std::vector<ContactSet>& sets = per_cell_sets[c];
     // Cap the lines of a crowded voxel by an even stride through them.
@@ -273,7 +273,7 @@ std::vector<ContactSet> ProposeConcurrentSets(const std::vector<ContactSite>& si
     };
     recurse(recurse, 0, 0);
   }
-  if (options.deadline && options.deadline->Cancelled()) return {};  // (the plan ends: nothing to sort)
+  if (options.deadline.Cancelled()) return {};  // (the plan ends: nothing to sort)
   // One allocation (growing it cell by cell copied and faulted in fresh pages several times).
   sets = JoinUpTo(per_cell_sets, total_limit);
   SortUniqueShuffle(&sets, options.max_proposals, options.seed + 1);
@@ -309,19 +309,18 @@ std::vector<ContactSet> CombineSets(const std::vector<ContactSite>& sites, const
   };
   const long all_pairs = static_cast<long>(first.size()) * static_cast<long>(second.size());
   const long tries = 4 * options.max_proposals;
-  auto cancelled = [&] { return options.deadline && options.deadline->Cancelled(); };
   if (all_pairs <= tries) {
-    for (std::size_t i = 0; i < first.size() && !cancelled(); ++i)
+    for (std::size_t i = 0; i < first.size() && !options.deadline.Cancelled(); ++i)
       for (std::size_t j = same ? i + 1 : 0; j < second.size(); ++j) try_combine(first[i], second[j]);
   } else {
     std::mt19937_64 rng(options.seed + 2);
     for (long t = 0; t < tries; ++t) {
-      if (t % 65536 == 0 && cancelled()) break;
+      if (t % 65536 == 0 && options.deadline.Cancelled()) break;
       const std::size_t i = rng() % first.size(), j = rng() % second.size();
       if (!(same && i == j)) try_combine(first[i], second[j]);
     }
   }
-  if (cancelled()) return {};
+  if (options.deadline.Cancelled()) return {};
   SortUniqueShuffle(&sets, options.max_proposals, options.seed + 3);
   return sets;
 }

@@ -53,8 +53,8 @@ struct ProposalOptions {
   double proposal_tilt{0.2};
   long max_proposals{200000}; ///< stop proposing beyond this many sets.
   std::uint64_t seed{1};
-  /// When set and cancelled (Deadline::Cancelled()), the voxels not yet searched are skipped.
-  const Deadline* deadline{nullptr};
+  /// Once cancelled (Deadline::Cancelled()), the voxels not yet searched are skipped.
+  Deadline deadline;
 };
 
 /// Contact sets of `fingers` sites whose lines share a voxel and whose normals can

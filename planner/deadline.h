@@ -11,6 +11,7 @@
 
 namespace grasp::planner {
 
+/// A value: copies check the same end and the same flag.
 class Deadline {
  public:
   using Clock = std::chrono::steady_clock;

@@ -464,7 +464,7 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
   selection.analysis.characteristic_length = result.characteristic_length;
   selection.analysis.load = result.load;
   selection.analysis.friction = hand.friction;
-  selection.deadline = &deadline;
+  selection.deadline = deadline;
   // The grip-force scan stops where a finger reaches the hand's largest force.
   if (std::isfinite(hand.finger_force_limit())) selection.analysis.max_normal_force = hand.finger_force_limit();
   result.grasps = RankAndSelect(internal::StiffnessModel::kFrictionless, proposals.frictionless, PlanStage::kRank,

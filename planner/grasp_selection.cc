@@ -206,7 +206,7 @@ Selection SelectGrasps(const Evaluation& ranked, const PlacementContext& ctx, co
   if (ctx.hand.table) table.emplace(ctx.hand.table->nhat, ctx.hand.table->offset);
   std::size_t unposed_run = 0;  // placed candidates in a row the real hand could not pose
   for (std::size_t begin = 0; begin < limit && out.grasps.size() < top_k; begin += kSelectionPool) {
-    if (settings.deadline && settings.deadline->Cancelled()) break;
+    if (settings.deadline.Cancelled()) break;
     const std::size_t end = std::min(limit, begin + kSelectionPool);
     std::vector<Placed> pool(end - begin);
 #pragma omp parallel for schedule(dynamic, 1)

@@ -47,9 +47,9 @@ struct SelectionSettings {
   double min_separation{0};         ///< m, ≥ 0 (see ContactSeparation()).
   double penetration_tolerance{0};  ///< m, see GraspPlanRequest.
   stability::GraspAnalysisOptions analysis;
-  /// When set and cancelled (Deadline::Cancelled()), the placing stops between pools; the
-  /// time limit does not stop it (the best candidates found by then are still reported).
-  const Deadline* deadline{nullptr};
+  /// Once cancelled (Deadline::Cancelled()), the placing stops between pools; the time
+  /// limit does not stop it (the best candidates found by then are still reported).
+  Deadline deadline;
 };
 
 struct Selection {
