@@ -260,6 +260,8 @@ bool ClearanceChecker::BodyHits(const CollisionShape& body, const Eigen::Isometr
 
 struct SupportPlane::Fcl {
   std::unique_ptr<fcl::Halfspaced> table;  // in O
+  Eigen::Vector3d nhat;
+  double offset{0};
   Placed Table() const { return {table.get(), fcl::Transform3d::Identity()}; }
 };
 
@@ -269,6 +271,8 @@ SupportPlane::SupportPlane(const Eigen::Vector3d& nhat, double offset) : fcl_(st
   }
   fcl_->table = std::make_unique<fcl::Halfspaced>(nhat, offset);
   fcl_->table->computeLocalAABB();
+  fcl_->nhat = nhat;
+  fcl_->offset = offset;
 }
 
 SupportPlane::~SupportPlane() = default;
@@ -285,7 +289,14 @@ bool SupportPlane::CapsuleHits(const Eigen::Vector3d& a, const Eigen::Vector3d& 
 }
 
 bool SupportPlane::BodyHits(const CollisionShape& body, const Eigen::Isometry3d& X_OS) const {
-  return Collide({body.impl().fcl.get(), ToFcl(X_OS)}, fcl_->Table());
+  // The body's bounding sphere answers when it lies wholly on one side of the plane: FCL's mesh
+  // against a half-space walks most of the tree of a link mesh near the plane (it was more
+  // than half of a Robotiq plan's time on a table).
+  const CollisionShape::Impl& shape = body.impl();
+  const double height = fcl_->nhat.dot(X_OS * shape.bound_centre) - fcl_->offset;
+  if (height > shape.bound_radius) return false;
+  if (height < -shape.bound_radius) return true;
+  return Collide({shape.fcl.get(), ToFcl(X_OS)}, fcl_->Table());
 }
 
 }  // namespace grasp::geometry

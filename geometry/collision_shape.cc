@@ -95,6 +95,7 @@ CollisionShape CollisionShape::Sphere(double radius) {
   impl->fcl = Primitive<double>(std::make_shared<fcl::Sphered>(radius));
   impl->fcl_float = Primitive<float>(std::make_shared<fcl::Spheref>(static_cast<float>(radius)));
   impl->triangles = Revolved(radius, 0, false);
+  impl->bound_radius = radius;
   return CollisionShape(std::move(impl));
 }
 
@@ -105,6 +106,7 @@ CollisionShape CollisionShape::Box(const Eigen::Vector3d& size) {
   impl->fcl = Primitive<double>(std::make_shared<fcl::Boxd>(size));
   impl->fcl_float = Primitive<float>(std::make_shared<fcl::Boxf>(size.cast<float>()));
   impl->triangles = BoxTriangles(size);
+  impl->bound_radius = 0.5 * size.norm();
   return CollisionShape(std::move(impl));
 }
 
@@ -117,6 +119,7 @@ CollisionShape CollisionShape::Cylinder(double radius, double length) {
   impl->fcl_float =
       Primitive<float>(std::make_shared<fcl::Cylinderf>(static_cast<float>(radius), static_cast<float>(length)));
   impl->triangles = Revolved(radius, length, true);
+  impl->bound_radius = std::hypot(radius, 0.5 * length);
   return CollisionShape(std::move(impl));
 }
 
@@ -127,6 +130,9 @@ CollisionShape CollisionShape::Mesh(const TriangleMesh& mesh) {
   impl->kind = Kind::kMesh;
   impl->fcl = BuildBvh<BodyBvh>(mesh);
   impl->triangles = mesh;
+  impl->bound_centre = 0.5 * (mesh.V.colwise().minCoeff() + mesh.V.colwise().maxCoeff()).transpose();
+  for (Eigen::Index v = 0; v < mesh.num_vertices(); ++v)
+    impl->bound_radius = std::max(impl->bound_radius, (mesh.V.row(v).transpose() - impl->bound_centre).norm());
   return CollisionShape(std::move(impl));
 }
 

@@ -89,6 +89,9 @@ struct CollisionShape::Impl {
   /// A primitive's float twin, for an object tree in float (ClearanceChecker); null for a mesh.
   std::shared_ptr<fcl::CollisionGeometryf> fcl_float;
   TriangleMesh triangles;
+  /// A sphere in S that holds the whole body: its centre (m) and radius (m).
+  Eigen::Vector3d bound_centre{Eigen::Vector3d::Zero()};
+  double bound_radius{0};
 };
 
 }  // namespace grasp::geometry

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <cstdio>
 #include <random>
 #include <thread>
@@ -263,6 +264,46 @@ TEST(ClearanceTest, SupportPlaneMatchesItsHalfSpace) {
     }
   }
   EXPECT_THROW(SupportPlane(Vector3d(0, 0, 2), 0.0), std::invalid_argument);
+}
+
+TEST(ClearanceTest, PosedBodiesMeetTheTableExactlyWhenAPointOfThemIsBelowIt) {
+  // SupportPlane::BodyHits() answers from the body's bounding sphere when it lies wholly on one
+  // side and asks FCL otherwise; against the brute force of every posed vertex (a mesh, a box,
+  // whose lowest point is a vertex) and the primitives' own lowest points, for bodies posed
+  // across, above and below a tilted plane.
+  const Vector3d nhat = Vector3d(0.2, -0.3, 1).normalized();
+  const double offset = 0.004;
+  const SupportPlane table(nhat, offset);
+  const TriangleMesh torus = testing::MakeTorus(0.02, 0.006, 32, 12);
+  const CollisionShape mesh = CollisionShape::Mesh(torus), box = CollisionShape::Box(Vector3d(0.03, 0.01, 0.02));
+  const CollisionShape sphere = CollisionShape::Sphere(0.01), cylinder = CollisionShape::Cylinder(0.008, 0.04);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int hits = 0, misses = 0;
+  for (int i = 0; i < 400; ++i) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    X.translation() = Vector3d(0.05 * u(rng), 0.05 * u(rng), offset + 0.04 * u(rng));
+    auto lowest_vertex = [&](const CollisionShape& body) {
+      double lowest = std::numeric_limits<double>::infinity();
+      for (Eigen::Index v = 0; v < body.triangles().num_vertices(); ++v)
+        lowest = std::min(lowest, nhat.dot(X * Vector3d(body.triangles().V.row(v))) - offset);
+      return lowest;
+    };
+    const Vector3d axis = X.linear().col(2);  // the cylinder's
+    const double sphere_low = nhat.dot(X.translation()) - offset - 0.01;
+    const double cylinder_low = nhat.dot(X.translation()) - offset - 0.02 * std::abs(nhat.dot(axis)) -
+                                0.008 * std::sqrt(std::max(0.0, 1 - nhat.dot(axis) * nhat.dot(axis)));
+    for (const auto& [body, low] : {std::pair<const CollisionShape*, double>{&mesh, lowest_vertex(mesh)},
+                                    {&box, lowest_vertex(box)}, {&sphere, sphere_low}, {&cylinder, cylinder_low}}) {
+      if (std::abs(low) < 1e-7) continue;  // on the plane: either answer
+      const bool hit = table.BodyHits(*body, X);
+      EXPECT_EQ(hit, low < 0) << "pose " << i << ", lowest point " << low << " m from the plane";
+      (hit ? hits : misses) += 1;
+    }
+  }
+  EXPECT_GT(hits, 300);
+  EXPECT_GT(misses, 300);
 }
 
 }  // namespace
