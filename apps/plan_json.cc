@@ -462,6 +462,11 @@ json PlanToJson(const planner::GraspPlanResult& result, const PlannedMeshInfo& m
                 {"frictional_candidates_rejected", frictional_rejected}, {"budget_reached", s.budget_reached},
                 {"time_limit_reached", s.time_limit_reached}, {"frictional_ran", s.frictional_ran},
                 {"seconds", seconds}};
+  if (!s.hand_proposals.empty()) {
+    json hand = json::object();
+    for (const auto& [k, v] : s.hand_proposals) hand[k] = v;
+    j["stats"]["hand_proposals"] = hand;
+  }
   return j;
 }
 

@@ -242,7 +242,7 @@ class PlanChecker {
     for (const char* key : {"sites_sampled", "sites_usable", "proposals", "candidates_ranked", "candidates_stable",
                             "frictional_candidates_ranked", "frictional_candidates_stable"})
       if (s.contains(key)) Integer(s[key], At("stats", key), 0, 1L << 53);
-    for (const char* key : {"sites_rejected", "candidates_rejected", "frictional_candidates_rejected"})
+    for (const char* key : {"sites_rejected", "candidates_rejected", "frictional_candidates_rejected", "hand_proposals"})
       if (s.contains(key)) {
         Object(s[key], At("stats", key));
         for (const auto& item : s[key].items()) Integer(item.value(), At(At("stats", key), item.key()), 0, 1L << 53);

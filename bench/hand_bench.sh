@@ -10,12 +10,13 @@
 # file's; TOP=K plans --top K instead of 20 (issue 32's throughput is at --top 100); TABLE=1
 # plans both on a table under the mesh as it rests: a YCB scan's frame is the turntable's, z up
 # (each object was scanned standing on it), so the table is the plane z = the lowest vertex's z
-# less 1 nm (so that no vertex lies on the plane itself).
+# less 1 nm (so that no vertex lies on the plane itself). PLAN=BINARY runs another grasp-plan
+# (a build of an earlier commit, for a before/after pair).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-build/hand-bench}
 mkdir -p "$out"
-plan=build/apps/grasp-plan
+plan=${PLAN:-build/apps/grasp-plan}
 for mesh in ../shared/meshes/ycb_*.obj; do
   name=$(basename "$mesh" .obj)
   table=()

@@ -13,6 +13,7 @@ add_library(grasp_planner
   placement.cc
   candidate_ranking.cc
   candidate_proposals.cc
+  hand_proposals.cc
   grasp_selection.cc
   grasp_robustness.cc
   grasp_planner.cc)

@@ -25,6 +25,8 @@ struct ContactSet {
   std::array<int, 5> site{{-1, -1, -1, -1, -1}};
   int size{0};
   CandidateFamily family{CandidateFamily::kConcurrent};
+  /// A hand-first set's posture (HandProposals::starts), or -1.
+  int start{-1};
   bool operator<(const ContactSet& o) const { return site < o.site; }
   bool operator==(const ContactSet& o) const { return site == o.site; }
 };

@@ -16,6 +16,7 @@
 #include "planner/contact_sites.h"
 #include "planner/grasp_robustness.h"
 #include "planner/grasp_selection.h"
+#include "planner/hand_proposals.h"
 #include "planner/placement.h"
 #include "stability/modal_analysis.h"
 
@@ -41,6 +42,7 @@ const char* ToString(CandidateFamily family) {
     case CandidateFamily::kPairAndTriple: return "pair_and_triple";
     case CandidateFamily::kTwoAgainstOne: return "two_against_one";
     case CandidateFamily::kThreeAgainstOne: return "three_against_one";
+    case CandidateFamily::kPalmPose: return "palm_pose";
   }
   return "unknown";
 }
@@ -293,6 +295,34 @@ bool AddWeight(const ObjectModel& object, const HandModel& hand, const GraspPlan
   return true;
 }
 
+/// A real hand's sets from its palm poses (hand_proposals.h), first in both lists (`proposals`,
+/// which ProposeCandidates() made), their counts in stats->hand_proposals; none without a
+/// URDF hand, and none for a two-finger gripper, whose own shape is the antipodal pair the
+/// free-fingertip search proposes already (the Franka hand poses nearly all of them, and its
+/// palm poses added 2.6 s over the 36 YCB scans and no mesh with 10 grasps; BENCHMARKS.md).
+internal::HandProposals AddHandProposals(const internal::PlacementContext& ctx, const ObjectModel& object,
+                                         const HandModel& hand, double spacing, const Deadline& deadline,
+                                         internal::Proposals* proposals, GraspPlanStats* stats) {
+  if (!hand.articulated || hand.fingers < 3 || deadline.Cancelled()) return {};
+  std::optional<geometry::SupportPlane> table;
+  if (hand.table) table.emplace(hand.table->nhat, hand.table->offset);
+  const internal::PosingContext posing{*hand.articulated, object.clearance(), table ? &*table : nullptr, ctx.p_ref};
+  internal::HandProposals out = internal::ProposeFromHand(ctx, posing, spacing, deadline);
+  const internal::HandProposalCounts& c = out.counts;
+  stats->hand_proposals = {{"palm_poses", c.palm_poses},     {"blocked", c.blocked},
+                           {"no_target", c.no_target},       {"not_balanced", c.not_balanced},
+                           {"unreachable", c.unreachable},   {"collides", c.collides},
+                           {"sets", c.sets}};
+  for (std::vector<ContactSet>* list : {&proposals->frictionless, &proposals->frictional}) {
+    if (list->empty() && list == &proposals->frictional) continue;  // no friction, no frictional list
+    std::vector<std::vector<ContactSet>> lists;
+    lists.push_back(out.sets);
+    lists.push_back(std::move(*list));
+    *list = internal::Interleave(lists);
+  }
+  return out;
+}
+
 /// One list's counts in the plan's stats.
 struct ListStats {
   long* ranked;
@@ -300,18 +330,19 @@ struct ListStats {
   std::vector<std::pair<std::string, long>>* rejected;
 };
 
-/// Stages rank (balance, fit and rank `candidates` in parallel) and analyse (the best placed
-/// exactly, distinct, analysed fully) for one stiffness model: the list's grasps.
+/// Stages rank (balance, fit and rank `candidates` in parallel, up to `budget` of them
+/// accepted) and analyse (the best placed exactly, distinct, analysed fully) for one stiffness
+/// model: the list's grasps.
 std::vector<PlannedGrasp> RankAndSelect(internal::StiffnessModel model, const std::vector<ContactSet>& candidates,
                                         PlanStage rank_stage, PlanStage analyse_stage,
                                         const internal::PlacementContext& ctx, const ObjectModel& object,
                                         const GraspPlanRequest& request, internal::SelectionSettings selection,
-                                        const Deadline& deadline, ListStats list,
+                                        const Deadline& deadline, long budget, ListStats list,
                                         GraspPlanStats* stats) {
   if (request.on_stage) request.on_stage(rank_stage);
   Clock::time_point t = Clock::now();
   const internal::Evaluation evaluation =
-      internal::EvaluateProposals(candidates, ctx, request.max_candidates, deadline, true, model);
+      internal::EvaluateProposals(candidates, ctx, budget, deadline, true, model);
   stats->proposals += evaluation.evaluated;
   if (evaluation.least_force_over_limit)
     stats->least_force_over_limit =
@@ -451,8 +482,9 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
   const internal::PlacementContext ctx{sampled.sites, hand,     result.reference_point, result.characteristic_length,
                                        max_tilt,      MaxOffset(spacing), hand.friction, request.min_force_share,
                                        result.load};
-  const internal::Proposals proposals =
+  internal::Proposals proposals =
       internal::ProposeCandidates(ctx, {spacing, max_tilt, request.max_candidates, request.seed}, deadline);
+  const internal::HandProposals from_hand = AddHandProposals(ctx, object, hand, spacing, deadline, &proposals, &stats);
   stats.seconds.emplace_back(ToString(PlanStage::kGenerate), SecondsSince(t0));
   if (cancelled("while proposing contact sets")) return finish();
 
@@ -465,17 +497,21 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
   selection.analysis.load = result.load;
   selection.analysis.friction = hand.friction;
   selection.deadline = deadline;
+  selection.hand_starts = &from_hand.starts;
+  // The hand's own sets come on top of the budget: the free-fingertip sets ranked are the
+  // ones a plan without them ranks, or more.
+  const long budget = request.max_candidates + static_cast<long>(from_hand.sets.size());
   // The grip-force scan stops where a finger reaches the hand's largest force.
   if (std::isfinite(hand.finger_force_limit())) selection.analysis.max_normal_force = hand.finger_force_limit();
   result.grasps = RankAndSelect(internal::StiffnessModel::kFrictionless, proposals.frictionless, PlanStage::kRank,
-                                PlanStage::kAnalyse, ctx, object, request, selection, deadline,
+                                PlanStage::kAnalyse, ctx, object, request, selection, deadline, budget,
                                 {&stats.candidates_ranked, &stats.candidates_stable, &stats.candidates_rejected}, &stats);
   if (cancelled("while ranking the frictionless candidates")) return finish();
   if (!proposals.frictional.empty()) {
     stats.frictional_ran = true;
     result.frictional_grasps = RankAndSelect(
         internal::StiffnessModel::kFrictional, proposals.frictional, PlanStage::kRankFrictional,
-        PlanStage::kAnalyseFrictional, ctx, object, request, selection, deadline,
+        PlanStage::kAnalyseFrictional, ctx, object, request, selection, deadline, budget,
         {&stats.frictional_candidates_ranked, &stats.frictional_candidates_stable, &stats.frictional_candidates_rejected},
         &stats);
     if (cancelled("while ranking the frictional candidates")) return finish();

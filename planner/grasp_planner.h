@@ -126,6 +126,7 @@ enum class CandidateFamily {
   kPairAndTriple,///< an antipodal pair and a concurrent triple.
   kTwoAgainstOne,///< two fingers on parallel normals against one between them.
   kThreeAgainstOne,///< three fingers on parallel normals against one (a thumb) between them.
+  kPalmPose,     ///< a real hand's, from a palm pose around the object and its fingers' reach (hand_proposals.h).
 };
 const char* ToString(CandidateFamily family);
 
@@ -202,6 +203,10 @@ struct GraspPlanStats {
   /// Of the contact sets rejected as "over_max_grip_force" in the rank stages (both lists),
   /// the least peak finger force (N) one of them needed; none when there were none.
   std::optional<double> least_force_over_limit;
+  /// A real hand's palm poses (the palm_pose family): how many were tried, why those that
+  /// made no set failed, and the distinct sets made, by name (palm_poses, blocked, no_touch,
+  /// no_site, unreachable, collides, sets); empty without a URDF hand.
+  std::vector<std::pair<std::string, long>> hand_proposals;
   /// Seconds per stage (ToString(PlanStage)), and "total": prepare only when the plan built
   /// the object (PlanGrasps() from a mesh), then sites, generate, rank, analyse, and with
   /// friction rank_frictional and analyse_frictional.

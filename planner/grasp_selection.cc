@@ -80,7 +80,10 @@ Placed PlaceExactly(const ContactSet& set, const PlacementContext& ctx, const Ob
   if (ctx.hand.articulated) {
     const PosingContext posing{*ctx.hand.articulated, object.clearance(), table, ctx.p_ref};
     HandPosture posture;
-    p.rejection = PoseHand(p.placement.contacts, posing, &posture);
+    const ReachStart* first = set.start >= 0 && settings.hand_starts
+                                  ? &(*settings.hand_starts)[static_cast<std::size_t>(set.start)]
+                                  : nullptr;
+    p.rejection = PoseHand(p.placement.contacts, posing, &posture, first);
     if (p.rejection) return p;
     // The fingertips where forward kinematics puts them (a pad's face centre, not the
     // proxy sphere's centre).

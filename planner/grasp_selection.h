@@ -9,6 +9,7 @@
 
 #include "planner/candidate_ranking.h"
 #include "planner/grasp_planner.h"
+#include "planner/hand_posing.h"
 #include "planner/object_model.h"
 #include "planner/placement.h"
 #include "stability/grasp_analysis.h"
@@ -50,6 +51,8 @@ struct SelectionSettings {
   /// Once cancelled (Deadline::Cancelled()), the placing stops between pools; the time
   /// limit does not stop it (the best candidates found by then are still reported).
   Deadline deadline;
+  /// The postures of hand-first sets (ContactSet::start), each tried first when its set is posed.
+  const std::vector<ReachStart>* hand_starts{nullptr};
 };
 
 struct Selection {

@@ -467,17 +467,32 @@ void ReachResidual(const ArticulatedHand& hand, const std::vector<stability::Con
   if (J) *J = jacobian;
 }
 
+bool SolveReach(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts,
+                const std::vector<int>& finger, Eigen::Isometry3d* X_OB, Eigen::VectorXd* x) {
+  return Reach(hand, contacts, finger).Solve(X_OB, x);
+}
+
+std::optional<CandidateRejection> HandCollides(const PosingContext& ctx, const std::vector<stability::Contact>& contacts,
+                                               const std::vector<int>& finger, const Eigen::Isometry3d& X_OB,
+                                               const Eigen::VectorXd& x, bool touching) {
+  return Collides(ctx, contacts, finger, X_OB, x, touching, /*check_self=*/true);
+}
+
 std::optional<CandidateRejection> PoseHand(const std::vector<stability::Contact>& contacts, const PosingContext& ctx,
-                                           HandPosture* out) {
+                                           HandPosture* out, const ReachStart* first) {
   const ArticulatedHand& hand = ctx.hand;
   if (contacts.size() > hand.fingers.size() || contacts.empty()) return CandidateRejection::kHandUnreachable;
   std::optional<CandidateRejection> furthest = CandidateRejection::kHandUnreachable;
   auto further = [&](CandidateRejection r) {
     if (static_cast<int>(r) > static_cast<int>(*furthest)) furthest = r;
   };
-  for (const Start& start : Starts(hand, contacts, ctx.p_ref)) {
+  std::vector<Start> starts;
+  if (first) starts.push_back({first->X_OB, first->finger, 0.0});
+  for (Start& s : Starts(hand, contacts, ctx.p_ref)) starts.push_back(std::move(s));
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    const Start& start = starts[k];
     Eigen::Isometry3d X_OB = start.X_OB;
-    Eigen::VectorXd x = hand.preshape;
+    Eigen::VectorXd x = first && k == 0 ? first->x : hand.preshape;
     const Reach reach(hand, contacts, start.finger);
     if (!reach.Solve(&X_OB, &x)) continue;
     if (const auto hit = Collides(ctx, contacts, start.finger, X_OB, x, /*touching=*/true, /*check_self=*/true)) {

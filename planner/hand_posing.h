@@ -63,6 +63,13 @@ struct PosingContext {
   Eigen::Vector3d p_ref{Eigen::Vector3d::Zero()};  ///< the object's reference point (m, in O).
 };
 
+/// A start of the reach: the root link's pose, the variables, and the finger at each contact.
+struct ReachStart {
+  Eigen::Isometry3d X_OB{Eigen::Isometry3d::Identity()};
+  Eigen::VectorXd x;
+  std::vector<int> finger;
+};
+
 /// Tolerances of the reach (m): a fingertip centre (or a pad's plane) within kReachTolerance
 /// of its target; a pad's normal within kPadAngleTolerance (rad) of the contact's.
 inline constexpr double kReachTolerance = 1e-5;
@@ -96,8 +103,24 @@ void ReachResidual(const ArticulatedHand& hand, const std::vector<stability::Con
 /// reach no deeper than kOnSurfaceTolerance along the contact's normal, the joint efforts,
 /// the pre-grasp and the approach path. The first start that passes them all is the
 /// posture. Returns std::nullopt and fills `out`, or the furthest check any start reached.
+/// With `first`, that start is tried before the others (a posture that reached these
+/// contacts already: a hand-first proposal's, hand_proposals.h).
 std::optional<CandidateRejection> PoseHand(const std::vector<stability::Contact>& contacts,
-                                           const PosingContext& ctx, HandPosture* out);
+                                           const PosingContext& ctx, HandPosture* out,
+                                           const ReachStart* first = nullptr);
+
+/// The reach alone (PoseHand()'s solve from one start): (X_OB, x) moved onto the contacts,
+/// true when every fingertip is on its contact within the tolerances and on its finger's
+/// collision surface.
+bool SolveReach(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts,
+                const std::vector<int>& finger, Eigen::Isometry3d* X_OB, Eigen::VectorXd* x);
+
+/// PoseHand()'s collision checks of one posture (links apart, above the table, clear of the
+/// object; with `touching`, each contact's tip link may reach kOnSurfaceTolerance into it):
+/// the first that fails, or std::nullopt.
+std::optional<CandidateRejection> HandCollides(const PosingContext& ctx, const std::vector<stability::Contact>& contacts,
+                                               const std::vector<int>& finger, const Eigen::Isometry3d& X_OB,
+                                               const Eigen::VectorXd& x, bool touching);
 
 }  // namespace internal
 }  // namespace grasp::planner

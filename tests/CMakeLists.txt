@@ -94,7 +94,8 @@ target_link_libraries(grasp_hand_recheck PUBLIC grasp::tools tinyxml2::tinyxml2)
 add_executable(hand-recheck tools/hand_recheck_main.cc)
 target_link_libraries(hand-recheck PRIVATE grasp_hand_recheck grasp_assimp_assert)
 add_executable(urdf_hand_test planner/urdf_hand_test.cc)
-target_link_libraries(urdf_hand_test PRIVATE grasp_hand_recheck grasp::tools tinyxml2::tinyxml2 fcl ccd GTest::gtest_main)
+target_link_libraries(urdf_hand_test PRIVATE grasp_hand_recheck grasp_geometry_test_support grasp::tools tinyxml2::tinyxml2 fcl ccd
+                                     OpenMP::OpenMP_CXX GTest::gtest_main)
 target_compile_definitions(urdf_hand_test PRIVATE GRASP_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
                                                   GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(urdf_hand_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST 40)

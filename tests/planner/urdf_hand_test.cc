@@ -4,6 +4,7 @@
 
 #include <fcl/fcl.h>
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -22,7 +23,11 @@
 #include "geometry/mesh_loader.h"
 #include "planner/articulated_hand.h"
 #include "planner/grasp_planner.h"
+#include "planner/contact_sites.h"
 #include "planner/hand_posing.h"
+#include "planner/hand_proposals.h"
+#include "planner/object_model.h"
+#include "tests/geometry/analytic_meshes.h"
 #include "tests/planner/hand_recheck.h"
 
 namespace grasp::planner {
@@ -462,6 +467,106 @@ TEST_P(EveryHand, EveryReportedGraspChecksOutIndependently) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BundledHands, EveryHand, ::testing::ValuesIn(kHands));
+
+/// A sphere of 35 mm radius (an apple's size), the object both palm-pose tests grasp.
+geometry::TriangleMesh Apple() { return geometry::testing::MakeIcosphere(0.035, 4); }
+
+TEST(UrdfHandTest, PalmPoseSetsAreWhereTheHandsOwnTipsTakeThem) {
+  // What ProposeFromHand() claims of each set, re-checked from outside: the posture that took
+  // it, walked by the test's own URDF reader, puts every tip exactly on its site within the
+  // joint limits, and no point of the posed hand lies inside the sphere (exact signed distance
+  // of the link surfaces sampled 0.5 mm apart); and the sets do not depend on the threads.
+  const geometry::TriangleMesh mesh = Apple();
+  const ObjectModel object(mesh);
+  const test::SignedDistance signed_distance(mesh);
+  for (const char* name : {"allegro_right", "barrett_bh282"}) {
+    const HandModel hand = LoadHand(name);
+    const ArticulatedHand& a = *hand.articulated;
+    const double spacing = 0.005;
+    const SampledSites sampled = SampleContactSites(object, hand, spacing, 1, 5e-4, Deadline{});
+    const internal::PlacementContext ctx{sampled.sites, hand, object.reference_point(), 0.035, 2.5 * M_PI / 180,
+                                         2 * spacing, hand.friction, 0.1};
+    const internal::PosingContext posing{a, object.clearance(), nullptr, object.reference_point()};
+    auto propose = [&](int threads) {
+      omp_set_num_threads(threads);
+      return internal::ProposeFromHand(ctx, posing, spacing, Deadline{});
+    };
+    const internal::HandProposals one = propose(1), two = propose(2);
+    ASSERT_EQ(one.sets.size(), two.sets.size()) << name;
+    for (std::size_t k = 0; k < one.sets.size(); ++k) {
+      EXPECT_EQ(one.sets[k].site, two.sets[k].site) << name << " set " << k;
+      EXPECT_TRUE(one.starts[k].X_OB.isApprox(two.starts[k].X_OB, 0)) << name << " set " << k;
+      EXPECT_EQ(one.starts[k].x, two.starts[k].x) << name << " set " << k;
+    }
+    // On a sphere every hand has many: each palm pose is counted once, by its outcome.
+    const internal::HandProposalCounts& c = one.counts;
+    EXPECT_GE(c.sets, 5) << name;
+    EXPECT_EQ(c.sets, static_cast<long>(one.sets.size())) << name;
+    EXPECT_EQ(c.palm_poses, (6 + internal::kHandApproachDirections) * internal::kHandRolls * internal::kHandDepths);
+    EXPECT_LE(c.blocked + c.no_target + c.not_balanced + c.unreachable + c.collides + c.sets, c.palm_poses) << name;
+
+    const UrdfWalk walk(a.urdf_path);
+    const test::SampledHand samples(a, 0.0005);
+    std::set<std::array<int, 5>> distinct;
+    for (std::size_t k = 0; k < one.sets.size(); ++k) {
+      const ContactSet& set = one.sets[k];
+      const internal::ReachStart& start = one.starts[k];
+      const std::string where = std::string(name) + " set " + std::to_string(k);
+      EXPECT_EQ(set.family, CandidateFamily::kPalmPose) << where;
+      EXPECT_EQ(set.start, static_cast<int>(k)) << where;
+      EXPECT_TRUE(distinct.insert(set.site).second) << where << ": proposed twice";
+      ASSERT_EQ(set.size, static_cast<int>(a.fingers.size())) << where;
+      ASSERT_EQ(start.finger.size(), a.fingers.size()) << where;
+      EXPECT_TRUE(a.WithinLimits(start.x)) << where;
+      const Eigen::VectorXd q_all = a.JointPositions(start.x);
+      std::map<std::string, double> q;
+      for (std::size_t j = 0; j < a.joints.size(); ++j) q[a.joints[j].name] = q_all[static_cast<Eigen::Index>(j)];
+      test::PlannedHandGrasp planned;
+      planned.X_OP = start.X_OB * a.X_BP;
+      planned.q = q;
+      std::set<int> fingers;
+      for (int i = 0; i < set.size; ++i) {
+        if (i > 0) {
+          EXPECT_LT(set.site[i - 1], set.site[i]) << where << ": sites ascending";
+        }
+        const ContactSite& site = sampled.sites[static_cast<std::size_t>(set.site[i])];
+        EXPECT_TRUE(site.usable()) << where;
+        const Finger& f = a.fingers[static_cast<std::size_t>(start.finger[i])];
+        fingers.insert(start.finger[i]);
+        const std::string link = a.links[f.tip_link].name;
+        const Eigen::Vector3d centre = start.X_OB * walk.Pose(link, q) * f.p_LT;
+        EXPECT_LT((centre - (site.p_OC + f.radius * site.nhat_C)).norm(), 1e-4) << where << " contact " << i;
+        planned.p_OC.push_back(site.p_OC);
+        planned.finger_links.push_back(link);
+      }
+      EXPECT_EQ(fingers.size(), a.fingers.size()) << where << ": one finger per site";
+      if (k >= 8) continue;  // the exact clearance of the first few (each samples the whole hand)
+      const test::HandClearance clearance = test::RecheckHandGrasp(a, walk, samples, signed_distance, planned);
+      for (const auto& d : clearance.links)
+        EXPECT_LE(d.depth, kRecheckTolerance) << where << ": " << d.link << " inside the sphere";
+      for (std::size_t i = 0; i < clearance.contact_off_surface.size(); ++i)
+        EXPECT_LE(clearance.contact_off_surface[i], kRecheckTolerance) << where << " contact " << i << " off its finger";
+    }
+  }
+}
+
+TEST(UrdfHandTest, PalmPoseGraspsArePlannedAndCheckOutIndependently) {
+  // The Barrett hand on the sphere: the plan reports grasps of the palm-pose family (posed from
+  // their own posture first), and every reported grasp passes the full outside re-check.
+  const geometry::TriangleMesh mesh = Apple();
+  const HandModel hand = LoadHand("barrett_bh282");
+  const GraspPlanResult result = PlanGrasps(mesh, hand, SmallRequest(2));
+  ASSERT_EQ(result.status, GraspPlanStatus::kSuccess) << result.message;
+  int from_palm_poses = 0;
+  for (const auto* list : {&result.grasps, &result.frictional_grasps})
+    for (const PlannedGrasp& g : *list) from_palm_poses += g.family == CandidateFamily::kPalmPose;
+  EXPECT_GT(from_palm_poses, 0);
+  long sets = -1;
+  for (const auto& [k, v] : result.stats.hand_proposals)
+    if (k == "sets") sets = v;
+  EXPECT_GE(sets, from_palm_poses);
+  CheckGrasps("barrett_bh282 on a sphere", hand, result, mesh);
+}
 
 TEST(UrdfHandTest, OnATableNoLinkReachesBelowIt) {
   const geometry::TriangleMesh mesh = geometry::LoadMesh(GRASP_SHARED_MESHES "/ycb_006_mustard_bottle.obj").mesh;
