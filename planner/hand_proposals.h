@@ -59,7 +59,7 @@ struct HandProposals {
 /// (distinct sites) whose forces balance with the least tilt (BalanceForces() with the weight,
 /// within atan μ, or 3 max_tilt without friction); the reach onto it from the pose with each
 /// finger at its sample (SolveReach()); a sphere whose contact ends off its collision surface
-/// slides to the nearest site it touches (at most kSlides times, while the forces balance);
+/// slides to the nearest site it touches (twice at most, while the forces balance);
 /// and HandCollides() with touching. OpenMP-parallel over palm poses; the result does not
 /// depend on the thread count. Stops proposing once cancelled.
 HandProposals ProposeFromHand(const PlacementContext& ctx, const PosingContext& posing, double spacing,
