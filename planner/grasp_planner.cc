@@ -301,13 +301,13 @@ bool AddWeight(const ObjectModel& object, const HandModel& hand, const GraspPlan
 /// free-fingertip search proposes already (the Franka hand poses nearly all of them, and its
 /// palm poses added 2.6 s over the 36 YCB scans and no mesh with 10 grasps; BENCHMARKS.md).
 internal::HandProposals AddHandProposals(const internal::PlacementContext& ctx, const ObjectModel& object,
-                                         const HandModel& hand, double spacing, const Deadline& deadline,
+                                         const HandModel& hand, const Deadline& deadline,
                                          internal::Proposals* proposals, GraspPlanStats* stats) {
   if (!hand.articulated || hand.fingers < 3 || deadline.Cancelled()) return {};
   std::optional<geometry::SupportPlane> table;
   if (hand.table) table.emplace(hand.table->nhat, hand.table->offset);
   const internal::PosingContext posing{*hand.articulated, object.clearance(), table ? &*table : nullptr, ctx.p_ref};
-  internal::HandProposals out = internal::ProposeFromHand(ctx, posing, spacing, deadline);
+  internal::HandProposals out = internal::ProposeFromHand(ctx, posing, deadline);
   const internal::HandProposalCounts& c = out.counts;
   stats->hand_proposals = {{"palm_poses", c.palm_poses},     {"blocked", c.blocked},
                            {"no_target", c.no_target},       {"not_balanced", c.not_balanced},
@@ -484,7 +484,7 @@ GraspPlanResult PlanOn(const ObjectModel& object, const HandModel& hand, const G
                                        result.load};
   internal::Proposals proposals =
       internal::ProposeCandidates(ctx, {spacing, max_tilt, request.max_candidates, request.seed}, deadline);
-  const internal::HandProposals from_hand = AddHandProposals(ctx, object, hand, spacing, deadline, &proposals, &stats);
+  const internal::HandProposals from_hand = AddHandProposals(ctx, object, hand, deadline, &proposals, &stats);
   stats.seconds.emplace_back(ToString(PlanStage::kGenerate), SecondsSince(t0));
   if (cancelled("while proposing contact sets")) return finish();
 

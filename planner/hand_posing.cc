@@ -474,8 +474,8 @@ bool SolveReach(const ArticulatedHand& hand, const std::vector<stability::Contac
 
 std::optional<CandidateRejection> HandCollides(const PosingContext& ctx, const std::vector<stability::Contact>& contacts,
                                                const std::vector<int>& finger, const Eigen::Isometry3d& X_OB,
-                                               const Eigen::VectorXd& x, bool touching) {
-  return Collides(ctx, contacts, finger, X_OB, x, touching, /*check_self=*/true);
+                                               const Eigen::VectorXd& x, bool touching, bool check_self) {
+  return Collides(ctx, contacts, finger, X_OB, x, touching, check_self);
 }
 
 std::optional<CandidateRejection> PoseHand(const std::vector<stability::Contact>& contacts, const PosingContext& ctx,

@@ -115,12 +115,12 @@ std::optional<CandidateRejection> PoseHand(const std::vector<stability::Contact>
 bool SolveReach(const ArticulatedHand& hand, const std::vector<stability::Contact>& contacts,
                 const std::vector<int>& finger, Eigen::Isometry3d* X_OB, Eigen::VectorXd* x);
 
-/// PoseHand()'s collision checks of one posture (links apart, above the table, clear of the
-/// object; with `touching`, each contact's tip link may reach kOnSurfaceTolerance into it):
-/// the first that fails, or std::nullopt.
+/// PoseHand()'s collision checks of one posture (with `check_self` links apart, then every link
+/// above the table, then clear of the object; with `touching`, each contact's tip link may
+/// reach kOnSurfaceTolerance into it): the first that fails, or std::nullopt.
 std::optional<CandidateRejection> HandCollides(const PosingContext& ctx, const std::vector<stability::Contact>& contacts,
                                                const std::vector<int>& finger, const Eigen::Isometry3d& X_OB,
-                                               const Eigen::VectorXd& x, bool touching);
+                                               const Eigen::VectorXd& x, bool touching, bool check_self = true);
 
 }  // namespace internal
 }  // namespace grasp::planner

@@ -67,8 +67,8 @@ Eigen::Vector3d PressingDirection(const Finger& f, const Eigen::Isometry3d& X_OL
 
 class PalmPoses {
  public:
-  PalmPoses(const PlacementContext& ctx, const PosingContext& posing, double spacing)
-      : ctx_(ctx), posing_(posing), hand_(posing.hand), spacing_(spacing) {
+  PalmPoses(const PlacementContext& ctx, const PosingContext& posing)
+      : ctx_(ctx), posing_(posing), hand_(posing.hand) {
     for (std::size_t i = 0; i < ctx.sites.size(); ++i)
       if (ctx.sites[i].usable()) {
         usable_.push_back(static_cast<int>(i));
@@ -145,15 +145,19 @@ class PalmPoses {
     };
     // Backed out from p_ref along the approach until the hand in posture x clears the object:
     // the stand-off, or nothing when it never does (the table in the way, most often).
-    std::vector<Eigen::Isometry3d> X_BL;
+    // The posing's collision check without contacts, and without the self-collision (of a fixed
+    // posture; the reached posture's check repeats it).
+    auto hits = [&](double s, const Eigen::VectorXd& x) {
+      return HandCollides(posing_, {}, {}, palm_at(s), x, /*touching=*/false, /*check_self=*/false);
+    };
     auto backed_out = [&](const Eigen::VectorXd& x) -> std::optional<double> {
-      hand_.LinkPoses(x, &X_BL);
-      auto clear = [&](double s) { return Hits(palm_at(s), X_BL) == Hit::kNothing; };
+      auto clear = [&](double s) { return !hits(s, x); };
       // Backing out along -d does not lift a hand that is in the table unless -d points up.
       const bool lifts = ctx_.hand.table && -d.dot(ctx_.hand.table->nhat) > 0;
       double s_hit = 0, s_clear = 0;
-      for (Hit hit; (hit = Hits(palm_at(s_clear), X_BL)) != Hit::kNothing; s_clear += kApproachStep) {
-        if (s_clear > 2 * radius_ + hand_reach_ || (hit == Hit::kTable && !lifts)) return std::nullopt;
+      for (std::optional<CandidateRejection> hit; (hit = hits(s_clear, x)); s_clear += kApproachStep) {
+        if (s_clear > 2 * radius_ + hand_reach_ || (*hit == CandidateRejection::kHandBelowTable && !lifts))
+          return std::nullopt;
         s_hit = s_clear;
       }
       if (s_clear > 0)
@@ -309,20 +313,6 @@ class PalmPoses {
     return out;
   }
 
-  /// What a body of the hand, its links posed at X_BL and its root at X_OB, meets first: the
-  /// table, the object, or nothing. HandCollides() without touching and without the
-  /// self-collision (of a fixed posture, which the reached posture's check repeats).
-  enum class Hit { kNothing, kTable, kObject };
-  Hit Hits(const Eigen::Isometry3d& X_OB, const std::vector<Eigen::Isometry3d>& X_BL) const {
-    for (std::size_t l = 0; l < hand_.links.size(); ++l)
-      for (const LinkBody& body : hand_.links[l].bodies) {
-        const Eigen::Isometry3d X_OS = X_OB * X_BL[l] * body.X_LS;
-        if (posing_.table && posing_.table->BodyHits(body.shape, X_OS)) return Hit::kTable;
-        if (posing_.object.BodyHits(body.shape, X_OS)) return Hit::kObject;
-      }
-    return Hit::kNothing;
-  }
-
   /// At the posture `at` (the reach's last iterate, with its finger per contact in site order
   /// ... site_of per finger), each sphere whose contact lies off its collision surface takes the
   /// usable site within kSlideRadius whose contact its surface would touch there, facing within
@@ -366,7 +356,6 @@ class PalmPoses {
   const PlacementContext& ctx_;
   const PosingContext& posing_;
   const ArticulatedHand& hand_;
-  double spacing_;
   std::vector<int> usable_;
   double radius_{0};
   double hand_reach_{0};
@@ -384,10 +373,9 @@ class PalmPoses {
 
 }  // namespace
 
-HandProposals ProposeFromHand(const PlacementContext& ctx, const PosingContext& posing, double spacing,
-                              const Deadline& deadline) {
+HandProposals ProposeFromHand(const PlacementContext& ctx, const PosingContext& posing, const Deadline& deadline) {
   HandProposals out;
-  const PalmPoses poses(ctx, posing, spacing);
+  const PalmPoses poses(ctx, posing);
   if (poses.empty()) return out;
   std::vector<Eigen::Vector3d> directions;
   const Eigen::Matrix3d axes = poses.PrincipalAxes();

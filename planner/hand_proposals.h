@@ -62,7 +62,6 @@ struct HandProposals {
 /// slides to the nearest site it touches (twice at most, while the forces balance);
 /// and HandCollides() with touching. OpenMP-parallel over palm poses; the result does not
 /// depend on the thread count. Stops proposing once cancelled.
-HandProposals ProposeFromHand(const PlacementContext& ctx, const PosingContext& posing, double spacing,
-                              const Deadline& deadline);
+HandProposals ProposeFromHand(const PlacementContext& ctx, const PosingContext& posing, const Deadline& deadline);
 
 }  // namespace grasp::planner::internal

@@ -489,7 +489,7 @@ TEST(UrdfHandTest, PalmPoseSetsAreWhereTheHandsOwnTipsTakeThem) {
     const internal::PosingContext posing{a, object.clearance(), nullptr, object.reference_point()};
     auto propose = [&](int threads) {
       omp_set_num_threads(threads);
-      return internal::ProposeFromHand(ctx, posing, spacing, Deadline{});
+      return internal::ProposeFromHand(ctx, posing, Deadline{});
     };
     const internal::HandProposals one = propose(1), two = propose(2);
     ASSERT_EQ(one.sets.size(), two.sets.size()) << name;
