@@ -309,7 +309,8 @@ internal::HandProposals AddHandProposals(const internal::PlacementContext& ctx, 
   const internal::PosingContext posing{*hand.articulated, object.clearance(), table ? &*table : nullptr, ctx.p_ref};
   internal::HandProposals out = internal::ProposeFromHand(ctx, posing, deadline);
   const internal::HandProposalCounts& c = out.counts;
-  stats->hand_proposals = {{"palm_poses", c.palm_poses},     {"blocked", c.blocked},
+  stats->hand_proposals = {{"shapes", c.shapes},             {"palm_poses", c.palm_poses},
+                           {"blocked", c.blocked},
                            {"no_target", c.no_target},       {"not_balanced", c.not_balanced},
                            {"unreachable", c.unreachable},   {"collides", c.collides},
                            {"sets", c.sets}};

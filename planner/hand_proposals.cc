@@ -26,6 +26,12 @@ const double kPadFacingCos = std::cos(20.0 * M_PI / 180.0);
 /// A reach that ends with a contact off the finger's surface slides that tip this many times,
 /// each to a site within kSlideRadius (m) facing within acos(kSlideCos) of its old one.
 constexpr int kSlides = 2;
+/// A combination whose forces tilt by up to kRefinableTilt times the allowed tilt moves its
+/// most tilted tip, up to kBalanceSteps times, each to the site within kBalanceRadius (m),
+/// facing within acos(kSlideCos) of its old one, that balances best.
+constexpr double kRefinableTilt = 3.0;
+constexpr int kBalanceSteps = 5;
+constexpr double kBalanceRadius = 0.012;
 constexpr double kSlideRadius = 0.015;
 const double kSlideCos = std::cos(30.0 * M_PI / 180.0);
 
@@ -67,6 +73,11 @@ Eigen::Vector3d PressingDirection(const Finger& f, const Eigen::Isometry3d& X_OL
 
 class PalmPoses {
  public:
+  /// A finger's posture sample: the variables, and its tip link's pose in B there.
+  struct TipSample {
+    Eigen::VectorXd x;
+    Eigen::Isometry3d X_BL{Eigen::Isometry3d::Identity()};
+  };
   PalmPoses(const PlacementContext& ctx, const PosingContext& posing)
       : ctx_(ctx), posing_(posing), hand_(posing.hand) {
     for (std::size_t i = 0; i < ctx.sites.size(); ++i)
@@ -77,44 +88,38 @@ class PalmPoses {
     allowed_tilt_ = ctx.mu && *ctx.mu > 0 ? std::atan(*ctx.mu) : 3 * ctx.max_tilt;
     std::vector<Eigen::Isometry3d> X_BL;
     hand_.LinkPoses(hand_.preshape, &X_BL);
-    for (const Finger& f : hand_.fingers) tip_centroid_B_ += X_BL[f.tip_link] * f.p_LT;
-    tip_centroid_B_ /= static_cast<double>(hand_.fingers.size());
     for (std::size_t l = 0; l < hand_.links.size(); ++l)
       hand_reach_ = std::max(hand_reach_, X_BL[l].translation().norm());
     hand_reach_ += 0.05;  // the links' own size, generously
-    // Each finger's posture samples: the variables of its joints that the pre-grasp opens, at
-    // the preshape, open, half open, and a third, two thirds and all of the way to closed at
-    // their limits (the other variables at the preshape).
-    Eigen::VectorXd x_open = hand_.preshape;
+    // The variables the pre-grasp opens, and the fingers' other variables (a spread, a scissor,
+    // a thumb's opposition): the hand's shapes set those at the preshape, then all at their
+    // lower, then all at their upper limits (where that differs from the preshape).
     std::vector<char> opens(static_cast<std::size_t>(hand_.num_variables()), 0);
-    for (const auto& [k, value] : hand_.open) {
-      x_open[k] = value;
-      opens[static_cast<std::size_t>(k)] = 1;
-    }
-    x_open = hand_.Clamp(x_open);
-    x_open_ = x_open;
+    for (const auto& [k, value] : hand_.open) opens[static_cast<std::size_t>(k)] = 1;
+    std::vector<int> spread;
     for (const Finger& f : hand_.fingers) {
       std::vector<int>& vars = finger_variables_.emplace_back();
-      Eigen::VectorXd closed = hand_.preshape;
       for (int j : f.joints) {
         const int k = hand_.joints[j].variable;
-        if (k < 0 || !opens[static_cast<std::size_t>(k)]) continue;
-        vars.push_back(k);
-        const HandVariable& v = hand_.variables[static_cast<std::size_t>(k)];
-        closed[k] = hand_.preshape[k] >= x_open[k] ? v.upper : v.lower;
+        if (k < 0) continue;
+        if (opens[static_cast<std::size_t>(k)])
+          vars.push_back(k);
+        else if (std::find(spread.begin(), spread.end(), k) == spread.end())
+          spread.push_back(k);
       }
-      std::vector<TipSample>& samples = samples_.emplace_back();
-      auto add = [&](const Eigen::VectorXd& x) {
-        TipSample& t = samples.emplace_back();
-        t.x = x;
-        hand_.LinkPoses(x, &X_BL);
-        t.X_BL = X_BL[f.tip_link];
-      };
-      add(hand_.preshape);
-      add(x_open);
-      add(0.5 * (hand_.preshape + x_open));
-      for (int k = 1; k <= 3; ++k) add(hand_.preshape + k / 3.0 * (closed - hand_.preshape));
     }
+    std::vector<Eigen::VectorXd> shapes{hand_.preshape};
+    if (!spread.empty())
+      for (const bool upper : {false, true}) {
+        Eigen::VectorXd x = hand_.preshape;
+        for (int k : spread) {
+          const HandVariable& v = hand_.variables[static_cast<std::size_t>(k)];
+          const double limit = upper ? v.upper : v.lower;
+          if (std::isfinite(limit)) x[k] = limit;
+        }
+        if (x != hand_.preshape) shapes.push_back(x);
+      }
+    for (const Eigen::VectorXd& x_pre : shapes) shapes_.push_back(MakeShape(x_pre, opens));
   }
 
   bool empty() const { return usable_.size() < hand_.fingers.size(); }
@@ -129,10 +134,14 @@ class PalmPoses {
     return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors();
   }
 
-  /// The palm approaching along d (unit, in O) rolled by `roll` (rad) about it, at each of
-  /// kHandDepths depths: one result per depth.
-  std::array<PalmResult, kHandDepths> Try(const Eigen::Vector3d& d, double roll) const {
+  /// How many hand shapes the palm poses take (1 to 3).
+  int num_shapes() const { return static_cast<int>(shapes_.size()); }
+
+  /// The palm approaching along d (unit, in O) rolled by `roll` (rad) about it, in hand shape
+  /// `shape_index`, at each of kHandDepths depths: one result per depth.
+  std::array<PalmResult, kHandDepths> Try(const Eigen::Vector3d& d, double roll, int shape_index) const {
     std::array<PalmResult, kHandDepths> out;
+    const Shape& shape = shapes_[static_cast<std::size_t>(shape_index)];
     const Eigen::Vector3d approach_B = hand_.X_BP.linear() * hand_.approach_P;
     const Eigen::Matrix3d R =
         Eigen::AngleAxisd(roll, d) * Eigen::Quaterniond::FromTwoVectors(approach_B, d).toRotationMatrix();
@@ -140,7 +149,7 @@ class PalmPoses {
     auto palm_at = [&](double s) {
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
       X.linear() = R;
-      X.translation() = posing_.p_ref - s * d - R * tip_centroid_B_;
+      X.translation() = posing_.p_ref - s * d - R * shape.tip_centroid_B;
       return X;
     };
     // Backed out from p_ref along the approach until the hand in posture x clears the object:
@@ -169,20 +178,63 @@ class PalmPoses {
     };
     // Where the open hand clears (how the pre-grasp comes in), where the preshape does, and
     // half as far out as that (the reach pulls a palm that is too deep back out).
-    const std::optional<double> s_open = backed_out(x_open_), s_pre = backed_out(hand_.preshape);
+    const std::optional<double> s_open = backed_out(shape.x_open), s_pre = backed_out(shape.x_pre);
     static_assert(kHandDepths == 3);
-    if (s_open) out[0] = AtDepth(palm_at(*s_open));
+    if (s_open) out[0] = AtDepth(palm_at(*s_open), shape);
     if (s_pre) {
-      out[1] = AtDepth(palm_at(*s_pre));
-      out[2] = AtDepth(palm_at(0.5 * *s_pre));
+      out[1] = AtDepth(palm_at(*s_pre), shape);
+      out[2] = AtDepth(palm_at(0.5 * *s_pre), shape);
     }
     return out;
   }
 
  private:
-  /// The hand with its root at X_OB: each finger's sites from its posture samples, the
-  /// combination whose forces balance best, the reach onto it (with slides) and the checks.
-  PalmResult AtDepth(const Eigen::Isometry3d& X_OB) const {
+  /// A hand shape: the preshape x_pre (the preshape with its spread set), the open hand from
+  /// it, the tips' centroid, and each finger's posture samples: the variables of its joints
+  /// that the pre-grasp opens, at x_pre, open, half open, and a third, two thirds and all of
+  /// the way to closed at their limits (the other variables at x_pre).
+  struct Shape {
+    Eigen::VectorXd x_pre, x_open;
+    Eigen::Vector3d tip_centroid_B{Eigen::Vector3d::Zero()};
+    std::vector<std::vector<TipSample>> samples;  ///< per finger.
+  };
+  Shape MakeShape(const Eigen::VectorXd& x_pre, const std::vector<char>& opens) const {
+    Shape shape;
+    shape.x_pre = x_pre;
+    std::vector<Eigen::Isometry3d> X_BL;
+    hand_.LinkPoses(x_pre, &X_BL);
+    for (const Finger& f : hand_.fingers) shape.tip_centroid_B += X_BL[f.tip_link] * f.p_LT;
+    shape.tip_centroid_B /= static_cast<double>(hand_.fingers.size());
+    Eigen::VectorXd x_open = x_pre;
+    for (const auto& [k, value] : hand_.open) x_open[k] = value;
+    shape.x_open = hand_.Clamp(x_open);
+    for (const Finger& f : hand_.fingers) {
+      Eigen::VectorXd closed = x_pre;
+      for (int j : f.joints) {
+        const int k = hand_.joints[j].variable;
+        if (k < 0 || !opens[static_cast<std::size_t>(k)]) continue;
+        const HandVariable& v = hand_.variables[static_cast<std::size_t>(k)];
+        closed[k] = x_pre[k] >= shape.x_open[k] ? v.upper : v.lower;
+      }
+      std::vector<TipSample>& samples = shape.samples.emplace_back();
+      auto add = [&](const Eigen::VectorXd& x) {
+        TipSample& t = samples.emplace_back();
+        t.x = x;
+        hand_.LinkPoses(x, &X_BL);
+        t.X_BL = X_BL[f.tip_link];
+      };
+      add(x_pre);
+      add(shape.x_open);
+      add(0.5 * (x_pre + shape.x_open));
+      for (int k = 1; k <= 3; ++k) add(x_pre + k / 3.0 * (closed - x_pre));
+    }
+    return shape;
+  }
+
+  /// The hand in `shape` with its root at X_OB: each finger's sites from its posture samples,
+  /// the combination whose forces balance best (moved toward balance when it tilts too much),
+  /// the reach onto it (with slides) and the checks.
+  PalmResult AtDepth(const Eigen::Isometry3d& X_OB, const Shape& shape) const {
     PalmResult out;
     const std::size_t n = hand_.fingers.size();
     // Per finger and posture sample, the site its pressing line meets (the site's tip centre
@@ -193,12 +245,12 @@ class PalmPoses {
       int sample;
     };
     std::vector<std::vector<Candidate>> candidates(n);
-    const Eigen::Vector3d grasp_centre = X_OB * tip_centroid_B_;
+    const Eigen::Vector3d grasp_centre = X_OB * shape.tip_centroid_B;
     for (std::size_t fi = 0; fi < n; ++fi) {
       const Finger& f = hand_.fingers[fi];
       const double rho = f.kind == TipKind::kSphere ? f.radius : 0.0;
-      for (std::size_t m = 0; m < samples_[fi].size(); ++m) {
-        const TipSample& sample = samples_[fi][m];
+      for (std::size_t m = 0; m < shape.samples[fi].size(); ++m) {
+        const TipSample& sample = shape.samples[fi][m];
         const Eigen::Isometry3d X_OL = X_OB * sample.X_BL;
         const Eigen::Vector3d c = X_OL * f.p_LT;
         const Eigen::Vector3d a = PressingDirection(f, X_OL, c, grasp_centre);
@@ -232,7 +284,7 @@ class PalmPoses {
     // The combination of candidates (distinct sites) whose pressing forces balance with the
     // least tilt (BalanceForces()).
     std::vector<std::size_t> pick(n, 0), best_pick;
-    double best_tilt = allowed_tilt_;
+    double best_tilt = kRefinableTilt * allowed_tilt_;
     std::vector<Eigen::Vector3d> p(n), nhat(n);
     const std::optional<stability::Vector6d> load = ctx_.LoadWrench();
     for (;;) {
@@ -259,13 +311,60 @@ class PalmPoses {
       out.outcome = PalmResult::Outcome::kNotBalanced;
       return out;
     }
-    // The start: each finger's variables from its candidate's posture sample.
-    Eigen::VectorXd x = hand_.preshape;
     std::vector<int> site_of(n);
+    for (std::size_t fi = 0; fi < n; ++fi) site_of[fi] = candidates[fi][best_pick[fi]].site;
+    // The forces of the sites site_of (one per finger) as BalanceForces() balances them.
+    auto balance_sites = [&]() {
+      for (std::size_t fi = 0; fi < n; ++fi) {
+        p[fi] = ctx_.sites[site_of[fi]].p_OC;
+        nhat[fi] = ctx_.sites[site_of[fi]].nhat_C;
+      }
+      return BalanceForces(p, nhat, ctx_.p_ref, ctx_.L, ctx_.hand.grip_force, ctx_.min_force_share, load);
+    };
+    // A combination that tilts too much moves its most tilted tip to the neighbouring site
+    // that balances best, while that lowers the tilt.
+    for (int step = 0; best_tilt > allowed_tilt_; ++step) {
+      if (step == kBalanceSteps) {
+        out.outcome = PalmResult::Outcome::kNotBalanced;
+        return out;
+      }
+      const auto balanced = balance_sites();
+      if (!balanced) {  // cannot happen: the sites balanced when they were taken
+        out.outcome = PalmResult::Outcome::kNotBalanced;
+        return out;
+      }
+      const std::size_t worst = static_cast<std::size_t>(
+          std::max_element(balanced->tilt.begin(), balanced->tilt.end()) - balanced->tilt.begin());
+      const Finger& f = hand_.fingers[worst];
+      const TipSample& sample = shape.samples[worst][static_cast<std::size_t>(candidates[worst][best_pick[worst]].sample)];
+      const Eigen::Matrix3d R_LO = (X_OB * sample.X_BL).linear().transpose();
+      const ContactSite& old = ctx_.sites[site_of[worst]];
+      int best = -1;
+      for (int i : usable_) {
+        const ContactSite& site = ctx_.sites[i];
+        if ((site.p_OC - old.p_OC).norm() > kBalanceRadius || site.nhat_C.dot(old.nhat_C) < kSlideCos ||
+            std::find(site_of.begin(), site_of.end(), i) != site_of.end() ||
+            (f.kind == TipKind::kSphere && !f.OnSurface(f.p_LT - f.radius * (R_LO * site.nhat_C))))
+          continue;
+        p[worst] = site.p_OC;
+        nhat[worst] = site.nhat_C;
+        const auto moved = BalanceForces(p, nhat, ctx_.p_ref, ctx_.L, ctx_.hand.grip_force, ctx_.min_force_share, load);
+        if (moved && moved->max_tilt < best_tilt) {
+          best_tilt = moved->max_tilt;
+          best = i;
+        }
+      }
+      if (best < 0) {
+        out.outcome = PalmResult::Outcome::kNotBalanced;
+        return out;
+      }
+      site_of[worst] = best;
+    }
+    // The start: each finger's variables from its candidate's posture sample.
+    Eigen::VectorXd x = shape.x_pre;
     for (std::size_t fi = 0; fi < n; ++fi) {
       const Candidate& k = candidates[fi][best_pick[fi]];
-      site_of[fi] = k.site;
-      for (int v : finger_variables_[fi]) x[v] = samples_[fi][static_cast<std::size_t>(k.sample)].x[v];
+      for (int v : finger_variables_[fi]) x[v] = shape.samples[fi][static_cast<std::size_t>(k.sample)].x[v];
     }
     ReachStart& start = out.start;
     start.X_OB = X_OB;
@@ -293,11 +392,7 @@ class PalmPoses {
         out.outcome = PalmResult::Outcome::kUnreachable;
         return out;
       }
-      for (std::size_t fi = 0; fi < n; ++fi) {
-        p[fi] = ctx_.sites[site_of[fi]].p_OC;
-        nhat[fi] = ctx_.sites[site_of[fi]].nhat_C;
-      }
-      const auto balanced = BalanceForces(p, nhat, ctx_.p_ref, ctx_.L, ctx_.hand.grip_force, ctx_.min_force_share, load);
+      const auto balanced = balance_sites();
       if (!balanced || balanced->max_tilt > allowed_tilt_) {
         out.outcome = PalmResult::Outcome::kUnreachable;
         return out;
@@ -360,14 +455,7 @@ class PalmPoses {
   double radius_{0};
   double hand_reach_{0};
   double allowed_tilt_{0};
-  Eigen::Vector3d tip_centroid_B_{Eigen::Vector3d::Zero()};
-  Eigen::VectorXd x_open_;  ///< the pre-grasp's open hand.
-  /// A finger's posture sample: the variables, and its tip link's pose in B there.
-  struct TipSample {
-    Eigen::VectorXd x;
-    Eigen::Isometry3d X_BL{Eigen::Isometry3d::Identity()};
-  };
-  std::vector<std::vector<TipSample>> samples_;  ///< per finger.
+  std::vector<Shape> shapes_;
   std::vector<std::vector<int>> finger_variables_;  ///< per finger, the variables its samples move.
 };
 
@@ -384,16 +472,18 @@ HandProposals ProposeFromHand(const PlacementContext& ctx, const PosingContext& 
     directions.push_back(-axes.col(k));
   }
   for (const Eigen::Vector3d& d : FibonacciSphere(kHandApproachDirections)) directions.push_back(d);
-  const long n = static_cast<long>(directions.size()) * kHandRolls;
+  const long shapes = poses.num_shapes(), n = static_cast<long>(directions.size()) * kHandRolls * shapes;
   std::vector<std::array<PalmResult, kHandDepths>> results(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(dynamic, 1)
   for (long i = 0; i < n; ++i) {
     if (deadline.Cancelled()) continue;
-    results[static_cast<std::size_t>(i)] =
-        poses.Try(directions[static_cast<std::size_t>(i / kHandRolls)], 2 * M_PI * (i % kHandRolls) / kHandRolls);
+    const long pose = i / shapes;
+    results[static_cast<std::size_t>(i)] = poses.Try(directions[static_cast<std::size_t>(pose / kHandRolls)],
+                                                     2 * M_PI * (pose % kHandRolls) / kHandRolls, static_cast<int>(i % shapes));
   }
   if (deadline.Cancelled()) return {};
   std::set<std::array<int, 5>> seen;
+  out.counts.shapes = shapes;
   out.counts.palm_poses = n * kHandDepths;
   for (auto& at_depths : results)
     for (PalmResult& r : at_depths) {

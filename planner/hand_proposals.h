@@ -25,7 +25,8 @@ inline constexpr int kHandRolls = 4;
 inline constexpr int kHandDepths = 3;
 /// Why palm poses made no set, summed over them (GraspPlanStats::hand_proposals).
 struct HandProposalCounts {
-  long palm_poses{0};    ///< tried (directions × rolls × depths).
+  long shapes{0};        ///< hand shapes (the fingers' spread at the preshape and at its limits).
+  long palm_poses{0};    ///< tried (directions × rolls × shapes × depths).
   long blocked{0};       ///< the hand (open, or in its preshape) never clears the object and the table backing out.
   long no_target{0};     ///< a finger presses on no usable site from any of its posture samples.
   long not_balanced{0};  ///< no combination of the fingers' sites balances within the tilt.
@@ -44,7 +45,9 @@ struct HandProposals {
 
 /// Palm poses: the approach along each of the object's principal axes both ways (of the
 /// usable sites about posing.p_ref) and kHandApproachDirections others, kHandRolls rolls
-/// about each. Along each, the hand's preshape tips' centroid on the approach line through
+/// about each, each in up to three hand shapes: the fingers' variables that the pre-grasp
+/// does not open (a spread, a scissor, a thumb's opposition) at the preshape, all at their
+/// lower and all at their upper limits. Along each, the hand's preshape tips' centroid on the approach line through
 /// p_ref, backed out along it until no body of the hand meets the object or the table (2 cm
 /// steps, then halved five times, then 1 mm more): for the open hand (ArticulatedHand::open,
 /// how the pre-grasp comes in), for the preshape, and half as far as the preshape's (the
@@ -57,7 +60,9 @@ struct HandProposals {
 /// a quarter of the distance along the line counted, at most 5 cm, and where the sphere's
 /// collision surface touches it (Finger::OnSurface). Of the fingers' sites, the combination
 /// (distinct sites) whose forces balance with the least tilt (BalanceForces() with the weight,
-/// within atan μ, or 3 max_tilt without friction); the reach onto it from the pose with each
+/// within atan μ, or 3 max_tilt without friction); one that tilts up to 3 times that moves
+/// its most tilted tip to the site within 12 mm (facing within 30° of its own) that balances
+/// best, up to 5 times, while that lowers the tilt; the reach onto it from the pose with each
 /// finger at its sample (SolveReach()); a sphere whose contact ends off its collision surface
 /// slides to the nearest site it touches (twice at most, while the forces balance);
 /// and HandCollides() with touching. OpenMP-parallel over palm poses; the result does not

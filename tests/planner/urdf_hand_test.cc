@@ -502,7 +502,11 @@ TEST(UrdfHandTest, PalmPoseSetsAreWhereTheHandsOwnTipsTakeThem) {
     const internal::HandProposalCounts& c = one.counts;
     EXPECT_GE(c.sets, 5) << name;
     EXPECT_EQ(c.sets, static_cast<long>(one.sets.size())) << name;
-    EXPECT_EQ(c.palm_poses, (6 + internal::kHandApproachDirections) * internal::kHandRolls * internal::kHandDepths);
+    // Both hands have finger variables the pre-grasp does not open (the Allegro's spreads and
+    // thumb rotation, the Barrett's spread), so both take all three shapes.
+    EXPECT_EQ(c.shapes, 3) << name;
+    EXPECT_EQ(c.palm_poses,
+              (6 + internal::kHandApproachDirections) * internal::kHandRolls * c.shapes * internal::kHandDepths);
     EXPECT_LE(c.blocked + c.no_target + c.not_balanced + c.unreachable + c.collides + c.sets, c.palm_poses) << name;
 
     const UrdfWalk walk(a.urdf_path);
