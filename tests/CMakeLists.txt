@@ -166,3 +166,9 @@ add_test(NAME doc_examples
                  ${PROJECT_SOURCE_DIR}/docs/python.md ${PROJECT_SOURCE_DIR}/docs/report.md
                  ${PROJECT_SOURCE_DIR}/hands/README.md)
 set_tests_properties(doc_examples PROPERTIES TIMEOUT 300)
+# The docs' C++ examples, compiled against the installed package and run (a consumer's
+# build, as install_consumer's; tests/docs/doc_examples_cpp.sh).
+add_test(NAME doc_examples_cpp
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/doc_examples_cpp.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${GRASP_DOC_PYTHON} ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/grasp-plan.md)
+set_tests_properties(doc_examples_cpp PROPERTIES TIMEOUT 600 COST 30)
