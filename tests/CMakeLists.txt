@@ -68,6 +68,7 @@ grasp_add_geometry_test(scene_export_test geometry/scene_export_test.cc)
 grasp_add_geometry_test(surface_query_test geometry/surface_query_test.cc)
 grasp_add_geometry_test(surface_sampling_test geometry/surface_sampling_test.cc)
 grasp_add_geometry_test(clearance_test geometry/clearance_test.cc COST 30)  # its 120k-triangle brute force: 40 s under ASan
+target_link_libraries(clearance_test PRIVATE fcl ccd)  # FCL's half-space, the table check's oracle
 
 function(grasp_add_planner_test name)
   add_executable(${name} ${ARGN})

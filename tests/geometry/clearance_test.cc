@@ -8,6 +8,7 @@
 #include <random>
 #include <thread>
 
+#include "geometry/collision_shape_impl.h"
 #include "geometry/curvature.h"
 #include "geometry/mesh_loader.h"
 #include "geometry/mesh_validation.h"
@@ -268,9 +269,10 @@ TEST(ClearanceTest, SupportPlaneMatchesItsHalfSpace) {
 
 TEST(ClearanceTest, PosedBodiesMeetTheTableExactlyWhenAPointOfThemIsBelowIt) {
   // SupportPlane::BodyHits() answers from the body's bounding sphere when it lies wholly on one
-  // side and asks FCL otherwise; against the brute force of every posed vertex (a mesh, a box,
-  // whose lowest point is a vertex) and the primitives' own lowest points, for bodies posed
-  // across, above and below a tilted plane.
+  // side and from its lowest point otherwise; against the brute force of every posed vertex (a
+  // mesh, a box, whose lowest point is a vertex), the primitives' own lowest points, and FCL's
+  // collision of the body with the half-space, for bodies posed across, above and below a
+  // tilted plane.
   const Vector3d nhat = Vector3d(0.2, -0.3, 1).normalized();
   const double offset = 0.004;
   const SupportPlane table(nhat, offset);
@@ -299,6 +301,12 @@ TEST(ClearanceTest, PosedBodiesMeetTheTableExactlyWhenAPointOfThemIsBelowIt) {
       if (std::abs(low) < 1e-7) continue;  // on the plane: either answer
       const bool hit = table.BodyHits(*body, X);
       EXPECT_EQ(hit, low < 0) << "pose " << i << ", lowest point " << low << " m from the plane";
+      const fcl::Halfspaced solid(nhat, offset);
+      fcl::CollisionRequestd request;
+      fcl::CollisionResultd result;
+      fcl::collide(body->impl().fcl.get(), fcl::Transform3d(X.matrix()), &solid, fcl::Transform3d::Identity(), request,
+                   result);
+      EXPECT_EQ(hit, result.isCollision()) << "pose " << i << ": FCL's half-space, lowest point " << low << " m";
       (hit ? hits : misses) += 1;
     }
   }
