@@ -15,7 +15,7 @@ BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo scripts/build.sh \
 # the docs, not the code, so it is left out here.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS="suppressions=$(pwd)/tests/lsan.supp" \
-  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E 'install_consumer|report_browser|doc_examples|robotiq_3f|slurm_cluster|OutputIsTheSameForOneAndTwoThreads|TheFirstGraspsDoNotDependOnTopK|FiguresDependOnNeitherThreadsNorTopK|RollingMatchesIntegratedPureRolling'
+  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E 'install_consumer|report_browser|doc_examples|robotiq_3f|slurm_cluster|OutputIsTheSameForOneAndTwoThreads|TheFirstGraspsDoNotDependOnTopK|FiguresDependOnNeitherThreadsNorTopK|RollingMatchesIntegratedPureRolling|HostThreadsSharingOneUrdfHandAndObject|FindsFiftyGraspsOnYcbMeshes'
 # Left out, all covered by the Release run of scripts/test.sh:
 # - install_consumer links an uninstrumented consumer against these instrumented libraries;
 # - report_browser is a browser's test of the page (grasp_plan_cli writes a report under
@@ -30,3 +30,9 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 # - the Robotiq gripper's grasp re-check took 308 s here against 15 s in Release (its many
 #   failed reaches), a third of this run; the other three hands' re-checks run the same
 #   posing code (pads: the Franka hand; couplings: the Barrett hand).
+# - two more whose question is not memory, the slowest left (issue 34; the 2026-12-24 CI run:
+#   58 and 32 s of a 434 s ctest): HostThreadsSharingOneUrdfHandAndObject asks that host
+#   threads sharing a URDF hand get the sequential results (scripts/test-tsan.sh runs it under
+#   ThreadSanitizer; the other ConcurrentPlansTest cases and every URDF hand test run here),
+#   and FindsFiftyGraspsOnYcbMeshes asks how many grasps three YCB scans yield (the same
+#   planning the other GraspPlannerTest cases run here on YCB scans).
