@@ -43,3 +43,27 @@ echo "docs/bad-inputs.md \"--time-limit 1 ... ends after\": $(awk '/Elapsed \(wa
 # README.md, grasp-sim's example: the seconds column of the mug's first two grasps.
 "$plan" "$shared/ycb_025_mug.obj" -q -o "$tmp/mug.json" >/dev/null
 "$build/apps/grasp-sim" "$tmp/mug.json" --mass 0.05 --top 2 | awk '$1 == "grasps" {print "README.md grasp-sim example: rank " $2 ", " $4 ", " $5 " s"}'
+
+# docs/hands.md, step 2 and "Limits": the hands run of BENCHMARKS.md (bench/hand_bench.sh, the
+# 36 YCB scans with each bundled hand and the fingertip-only plan beside it; about 4 minutes).
+PLAN="$plan" bench/hand_bench.sh "$tmp/hands" >/dev/null 2>&1
+/usr/bin/env python3 - "$tmp/hands" <<'PY'
+import glob, json, os, statistics, sys
+out = sys.argv[1]
+for hand in ["allegro_right", "barrett_bh282", "robotiq_3f", "franka_hand"]:
+    plans = sorted(glob.glob(os.path.join(out, "*__%s.json" % hand)))
+    ten = sets = unreachable = 0
+    generate, ratios = [], []
+    for path in plans:
+        plan = json.load(open(path))
+        tips = json.load(open(path[:-len(".json")] + ".tips.json"))
+        ten += len(plan["recommended"]) >= 10
+        sets += plan["stats"].get("hand_proposals", {}).get("sets", 0)
+        for key in ("candidates_rejected", "frictional_candidates_rejected"):  # both lists
+            unreachable += plan["stats"].get(key, {}).get("hand_unreachable", 0)
+        generate.append(plan["stats"]["seconds"]["generate"])
+        ratios.append(plan["stats"]["seconds"]["total"] / tips["stats"]["seconds"]["total"])
+    print('docs/hands.md "Limits" and step 2: %s: %d of %d meshes with >= 10 recommended, %d palm_pose sets, '
+          '%d posings unreachable, generate stage median %.2f s, plan / fingertip-only median %.2fx'
+          % (hand, ten, len(plans), sets, unreachable, statistics.median(generate), statistics.median(ratios)))
+PY
