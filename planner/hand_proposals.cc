@@ -340,12 +340,10 @@ class PalmPoses {
       const Eigen::Matrix3d R_LO = (X_OB * sample.X_BL).linear().transpose();
       const ContactSite& old = ctx_.sites[site_of[worst]];
       int best = -1;
-      for (int i : usable_) {
-        const ContactSite& site = ctx_.sites[i];
-        if ((site.p_OC - old.p_OC).norm() > kBalanceRadius || site.nhat_C.dot(old.nhat_C) < kSlideCos ||
-            std::find(site_of.begin(), site_of.end(), i) != site_of.end() ||
+      ForEachNear(old, kBalanceRadius, [&](int i, const ContactSite& site) {
+        if (std::find(site_of.begin(), site_of.end(), i) != site_of.end() ||
             (f.kind == TipKind::kSphere && !f.OnSurface(f.p_LT - f.radius * (R_LO * site.nhat_C))))
-          continue;
+          return;
         p[worst] = site.p_OC;
         nhat[worst] = site.nhat_C;
         const auto moved = BalanceForces(p, nhat, ctx_.p_ref, ctx_.L, ctx_.hand.grip_force, ctx_.min_force_share, load);
@@ -353,7 +351,7 @@ class PalmPoses {
           best_tilt = moved->max_tilt;
           best = i;
         }
-      }
+      });
       if (best < 0) {
         out.outcome = PalmResult::Outcome::kNotBalanced;
         return out;
@@ -427,17 +425,14 @@ class PalmPoses {
       if (f.OnSurface(f.p_LT - f.radius * (R_LO * old.nhat_C))) continue;
       int best = -1;
       double best_distance = kSlideRadius;
-      for (int i : usable_) {
-        const ContactSite& site = ctx_.sites[i];
-        if ((site.p_OC - old.p_OC).norm() > kSlideRadius || site.nhat_C.dot(old.nhat_C) < kSlideCos ||
-            !f.OnSurface(f.p_LT - f.radius * (R_LO * site.nhat_C)))
-          continue;
+      ForEachNear(old, kSlideRadius, [&](int i, const ContactSite& site) {
+        if (!f.OnSurface(f.p_LT - f.radius * (R_LO * site.nhat_C))) return;
         const double distance = (site.p_OC + f.radius * site.nhat_C - c).norm();
         if (distance < best_distance) {
           best_distance = distance;
           best = i;
         }
-      }
+      });
       if (best < 0) return false;
       (*site_of)[fi] = best;
       moved = true;
@@ -446,6 +441,16 @@ class PalmPoses {
       for (std::size_t fj = 0; fj < fi; ++fj)
         if ((*site_of)[fi] == (*site_of)[fj]) return false;
     return moved;
+  }
+
+  /// Calls visit(index, site) for each usable site within `radius` (m) of `old` whose normal
+  /// lies within acos(kSlideCos) of its: where a tip may move to from `old`.
+  template <typename Visit>
+  void ForEachNear(const ContactSite& old, double radius, Visit&& visit) const {
+    for (int i : usable_) {
+      const ContactSite& site = ctx_.sites[i];
+      if ((site.p_OC - old.p_OC).norm() <= radius && site.nhat_C.dot(old.nhat_C) >= kSlideCos) visit(i, site);
+    }
   }
 
   const PlacementContext& ctx_;

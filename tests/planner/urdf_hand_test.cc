@@ -24,6 +24,7 @@
 #include "planner/articulated_hand.h"
 #include "planner/grasp_planner.h"
 #include "planner/contact_sites.h"
+#include "planner/force_balance.h"
 #include "planner/hand_posing.h"
 #include "planner/hand_proposals.h"
 #include "planner/object_model.h"
@@ -471,6 +472,30 @@ INSTANTIATE_TEST_SUITE_P(BundledHands, EveryHand, ::testing::ValuesIn(kHands));
 /// A sphere of 35 mm radius (an apple's size), the object both palm-pose tests grasp.
 geometry::TriangleMesh Apple() { return geometry::testing::MakeIcosphere(0.035, 4); }
 
+/// The set's pressing forces balance with every force within `allowed` (rad) of its site's
+/// inward normal: the forces BalanceForces() finds, summed by the test, leave no net force or
+/// moment about ctx.p_ref, and the test measures each one's tilt itself.
+void ExpectBalancedWithin(const ContactSet& set, const std::vector<ContactSite>& sites,
+                          const internal::PlacementContext& ctx, double allowed, const std::string& where) {
+  std::vector<Eigen::Vector3d> p, n;
+  for (int i = 0; i < set.size; ++i) {
+    p.push_back(sites[static_cast<std::size_t>(set.site[i])].p_OC);
+    n.push_back(sites[static_cast<std::size_t>(set.site[i])].nhat_C);
+  }
+  const auto balanced = BalanceForces(p, n, ctx.p_ref, ctx.L, ctx.hand.grip_force, ctx.min_force_share);
+  ASSERT_TRUE(balanced.has_value()) << where;
+  Eigen::Vector3d net_force = Eigen::Vector3d::Zero(), net_moment = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Eigen::Vector3d& f = balanced->f_C[i];
+    net_force += f;
+    net_moment += (p[i] - ctx.p_ref).cross(f);
+    const double tilt = std::acos(std::clamp(-f.normalized().dot(n[i]), -1.0, 1.0));
+    EXPECT_LE(tilt, allowed + 1e-9) << where << " contact " << i << ": its force tilts too far from its normal";
+  }
+  EXPECT_LT(net_force.norm(), 1e-6 * ctx.hand.grip_force) << where;
+  EXPECT_LT(net_moment.norm(), 1e-6 * ctx.hand.grip_force * ctx.L) << where;
+}
+
 TEST(UrdfHandTest, PalmPoseSetsAreWhereTheHandsOwnTipsTakeThem) {
   // What ProposeFromHand() claims of each set, re-checked from outside: the posture that took
   // it, walked by the test's own URDF reader, puts every tip exactly on its site within the
@@ -544,6 +569,8 @@ TEST(UrdfHandTest, PalmPoseSetsAreWhereTheHandsOwnTipsTakeThem) {
         planned.finger_links.push_back(link);
       }
       EXPECT_EQ(fingers.size(), a.fingers.size()) << where << ": one finger per site";
+      // Each set's pressing forces balance within the friction cones (atan μ).
+      ExpectBalancedWithin(set, sampled.sites, ctx, std::atan(*hand.friction), where);
       if (k >= 8) continue;  // the exact clearance of the first few (each samples the whole hand)
       const test::HandClearance clearance = test::RecheckHandGrasp(a, walk, samples, signed_distance, planned);
       for (const auto& d : clearance.links)
@@ -552,6 +579,28 @@ TEST(UrdfHandTest, PalmPoseSetsAreWhereTheHandsOwnTipsTakeThem) {
         EXPECT_LE(clearance.contact_off_surface[i], kRecheckTolerance) << where << " contact " << i << " off its finger";
     }
   }
+}
+
+TEST(UrdfHandTest, PalmPoseSetsBalanceWithoutFriction) {
+  // Without friction a set's forces may tilt from its normals by 3 max_tilt only; on an
+  // ellipsoid (normals that miss its centre) many combinations tilt more, and those within 3
+  // times that are moved toward balance first: every set that comes out must balance within it.
+  geometry::TriangleMesh mesh = geometry::testing::MakeIcosphere(1, 4);
+  mesh.V.col(0) *= 0.05;
+  mesh.V.col(1) *= 0.035;
+  mesh.V.col(2) *= 0.025;
+  const ObjectModel object(mesh);
+  HandModel hand = LoadHand("barrett_bh282");
+  hand.friction.reset();
+  const SampledSites sampled = SampleContactSites(object, hand, 0.005, 1, 5e-4, Deadline{});
+  const double max_tilt = 2.5 * M_PI / 180;
+  const internal::PlacementContext ctx{sampled.sites, hand, object.reference_point(), 0.035, max_tilt, 0.01,
+                                       std::nullopt, 0.1};
+  const internal::PosingContext posing{*hand.articulated, object.clearance(), nullptr, object.reference_point()};
+  const internal::HandProposals proposals = internal::ProposeFromHand(ctx, posing, Deadline{});
+  EXPECT_GE(proposals.counts.sets, 3);
+  for (std::size_t k = 0; k < proposals.sets.size(); ++k)
+    ExpectBalancedWithin(proposals.sets[k], sampled.sites, ctx, 3 * max_tilt, "set " + std::to_string(k));
 }
 
 TEST(UrdfHandTest, PalmPoseGraspsArePlannedAndCheckOutIndependently) {
